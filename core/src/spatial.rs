@@ -1,0 +1,652 @@
+//! Spatial algebra (Featherstone, RBDA ch. 2) in Pinocchio's ordering: every 6-vector is
+//! `[linear; angular]`.
+//!
+//! * [`Motion`]: a twist `(v, ω)`; `v` is the velocity of the point at the frame origin.
+//! * [`Force`]: a wrench `(f, n)`; `n` is the moment about the frame origin.
+//! * [`Se3`]: a placement `x_a_b` (frame b in frame a): `p_a = R p_b + t`.
+//! * [`Inertia`]: a rigid body's mass, centre of mass and rotational inertia about the centre
+//!   of mass, all in the body frame (the URDF parameterisation).
+//! * [`SpatialInertia`]: the same distribution expressed about another origin as
+//!   `(m, h = m c, I_o)`; it is linear in the mass distribution, so composite bodies are sums.
+
+use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
+
+/// 3-vector of `f64`.
+pub type Vec3 = Vector3<f64>;
+/// 3×3 matrix of `f64`.
+pub type Mat3 = Matrix3<f64>;
+/// 6-vector of `f64`, `[linear; angular]`.
+pub type Vec6 = Vector6<f64>;
+/// 6×6 matrix of `f64`, blocks ordered `[linear; angular]`.
+pub type Mat6 = Matrix6<f64>;
+
+/// Skew-symmetric matrix `[a]×` with `[a]× b = a × b`.
+#[inline]
+pub fn skew(a: &Vec3) -> Mat3 {
+    Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// A spatial motion vector (twist): linear velocity of the frame origin and angular velocity.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Motion {
+    /// Linear part (velocity of the point at the frame origin), m/s.
+    pub linear: Vec3,
+    /// Angular part, rad/s.
+    pub angular: Vec3,
+}
+
+/// A spatial force vector (wrench): force and moment about the frame origin.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Force {
+    /// Force, N.
+    pub linear: Vec3,
+    /// Moment about the frame origin, N·m.
+    pub angular: Vec3,
+}
+
+impl Motion {
+    /// The zero twist.
+    pub const ZERO: Motion = Motion {
+        linear: Vec3::new(0.0, 0.0, 0.0),
+        angular: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    /// Builds a twist from its linear and angular parts.
+    #[inline]
+    pub fn new(linear: Vec3, angular: Vec3) -> Self {
+        Self { linear, angular }
+    }
+
+    /// Builds from a `[linear; angular]` 6-vector.
+    #[inline]
+    pub fn from_vector(v: &Vec6) -> Self {
+        Self::new(v.fixed_rows::<3>(0).into(), v.fixed_rows::<3>(3).into())
+    }
+
+    /// The `[linear; angular]` 6-vector.
+    #[inline]
+    pub fn to_vector(&self) -> Vec6 {
+        Vec6::new(
+            self.linear.x,
+            self.linear.y,
+            self.linear.z,
+            self.angular.x,
+            self.angular.y,
+            self.angular.z,
+        )
+    }
+
+    /// Motion cross product `self × m` (RBDA eq. 2.31).
+    #[inline]
+    pub fn cross(&self, m: &Motion) -> Motion {
+        Motion {
+            linear: self.angular.cross(&m.linear) + self.linear.cross(&m.angular),
+            angular: self.angular.cross(&m.angular),
+        }
+    }
+
+    /// Force cross product `self ×* f` (RBDA eq. 2.32).
+    #[inline]
+    pub fn cross_force(&self, f: &Force) -> Force {
+        Force {
+            linear: self.angular.cross(&f.linear),
+            angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
+        }
+    }
+
+    /// Power pairing `m · f`.
+    #[inline]
+    pub fn dot(&self, f: &Force) -> f64 {
+        self.linear.dot(&f.linear) + self.angular.dot(&f.angular)
+    }
+
+    /// The same twist referred to point `p` (axes unchanged): the velocity of the point `p`.
+    #[inline]
+    pub fn linear_at(&self, p: &Vec3) -> Vec3 {
+        self.linear + self.angular.cross(p)
+    }
+}
+
+impl Force {
+    /// The zero wrench.
+    pub const ZERO: Force = Force {
+        linear: Vec3::new(0.0, 0.0, 0.0),
+        angular: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    /// Builds a wrench from force and moment about the frame origin.
+    #[inline]
+    pub fn new(linear: Vec3, angular: Vec3) -> Self {
+        Self { linear, angular }
+    }
+
+    /// The wrench of a pure force `f` acting at point `p` (moment `p × f` about the origin).
+    #[inline]
+    pub fn at_point(f: Vec3, p: &Vec3) -> Self {
+        Self {
+            angular: p.cross(&f),
+            linear: f,
+        }
+    }
+
+    /// The `[linear; angular]` 6-vector.
+    #[inline]
+    pub fn to_vector(&self) -> Vec6 {
+        Motion::new(self.linear, self.angular).to_vector()
+    }
+
+    /// True when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.linear
+            .iter()
+            .chain(self.angular.iter())
+            .all(|x| x.is_finite())
+    }
+}
+
+macro_rules! impl_linear_ops {
+    ($t:ty) => {
+        impl Add for $t {
+            type Output = $t;
+            #[inline]
+            fn add(self, o: $t) -> $t {
+                Self::new(self.linear + o.linear, self.angular + o.angular)
+            }
+        }
+        impl Sub for $t {
+            type Output = $t;
+            #[inline]
+            fn sub(self, o: $t) -> $t {
+                Self::new(self.linear - o.linear, self.angular - o.angular)
+            }
+        }
+        impl AddAssign for $t {
+            #[inline]
+            fn add_assign(&mut self, o: $t) {
+                self.linear += o.linear;
+                self.angular += o.angular;
+            }
+        }
+        impl SubAssign for $t {
+            #[inline]
+            fn sub_assign(&mut self, o: $t) {
+                self.linear -= o.linear;
+                self.angular -= o.angular;
+            }
+        }
+        impl Neg for $t {
+            type Output = $t;
+            #[inline]
+            fn neg(self) -> $t {
+                Self::new(-self.linear, -self.angular)
+            }
+        }
+        impl Mul<f64> for $t {
+            type Output = $t;
+            #[inline]
+            fn mul(self, s: f64) -> $t {
+                Self::new(self.linear * s, self.angular * s)
+            }
+        }
+    };
+}
+impl_linear_ops!(Motion);
+impl_linear_ops!(Force);
+
+/// A rigid placement `x_a_b`: frame b expressed in frame a (`p_a = rotation · p_b + translation`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Se3 {
+    /// Rotation matrix from b axes to a axes.
+    pub rotation: Mat3,
+    /// Origin of b in a.
+    pub translation: Vec3,
+}
+
+impl Default for Se3 {
+    fn default() -> Self {
+        Self::IDENTITY
+    }
+}
+
+impl Se3 {
+    /// The identity placement.
+    pub const IDENTITY: Se3 = Se3 {
+        rotation: Mat3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        translation: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    /// Builds from rotation and translation.
+    #[inline]
+    pub fn new(rotation: Mat3, translation: Vec3) -> Self {
+        Self {
+            rotation,
+            translation,
+        }
+    }
+
+    /// A pure translation.
+    #[inline]
+    pub fn from_translation(t: Vec3) -> Self {
+        Self::new(Mat3::identity(), t)
+    }
+
+    /// URDF `<origin xyz rpy>`: `R = Rz(yaw) · Ry(pitch) · Rx(roll)` (fixed-axis XYZ).
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
+        Self::new(rpy_to_matrix(rpy), Vec3::from(xyz))
+    }
+
+    /// From a unit quaternion stored `(x, y, z, w)` (Pinocchio's order) and a translation.
+    pub fn from_quaternion_xyzw(quat: [f64; 4], t: Vec3) -> Self {
+        Self::new(quaternion_xyzw_to_matrix(quat), t)
+    }
+
+    /// `self * other` = `x_a_c` from `x_a_b * x_b_c`.
+    #[inline]
+    pub fn compose(&self, other: &Se3) -> Se3 {
+        Se3 {
+            rotation: self.rotation * other.rotation,
+            translation: self.rotation * other.translation + self.translation,
+        }
+    }
+
+    /// The inverse placement `x_b_a`.
+    #[inline]
+    pub fn inverse(&self) -> Se3 {
+        let rt = self.rotation.transpose();
+        Se3 {
+            translation: -(rt * self.translation),
+            rotation: rt,
+        }
+    }
+
+    /// Maps a point from b to a.
+    #[inline]
+    pub fn act_point(&self, p: &Vec3) -> Vec3 {
+        self.rotation * p + self.translation
+    }
+
+    /// Maps a twist from b coordinates to a coordinates (RBDA's `X`).
+    #[inline]
+    pub fn act_motion(&self, m: &Motion) -> Motion {
+        let angular = self.rotation * m.angular;
+        Motion {
+            linear: self.rotation * m.linear + self.translation.cross(&angular),
+            angular,
+        }
+    }
+
+    /// Maps a twist from a coordinates to b coordinates.
+    #[inline]
+    pub fn act_inv_motion(&self, m: &Motion) -> Motion {
+        let rt = self.rotation.transpose();
+        Motion {
+            linear: rt * (m.linear - self.translation.cross(&m.angular)),
+            angular: rt * m.angular,
+        }
+    }
+
+    /// Maps a wrench from b coordinates to a coordinates (RBDA's `X*`).
+    #[inline]
+    pub fn act_force(&self, f: &Force) -> Force {
+        let linear = self.rotation * f.linear;
+        Force {
+            angular: self.rotation * f.angular + self.translation.cross(&linear),
+            linear,
+        }
+    }
+
+    /// Maps a wrench from a coordinates to b coordinates.
+    #[inline]
+    pub fn act_inv_force(&self, f: &Force) -> Force {
+        let rt = self.rotation.transpose();
+        Force {
+            linear: rt * f.linear,
+            angular: rt * (f.angular - self.translation.cross(&f.linear)),
+        }
+    }
+
+    /// The 6×6 motion transform (adjoint) of this placement, `[linear; angular]` blocks.
+    pub fn to_motion_matrix(&self) -> Mat6 {
+        let mut x = Mat6::zeros();
+        x.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
+        x.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotation);
+        x.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&(skew(&self.translation) * self.rotation));
+        x
+    }
+
+    /// True when every entry is finite.
+    pub fn is_finite(&self) -> bool {
+        self.rotation
+            .iter()
+            .chain(self.translation.iter())
+            .all(|x| x.is_finite())
+    }
+}
+
+/// URDF roll-pitch-yaw to a rotation matrix: `Rz(y) Ry(p) Rx(r)`.
+pub fn rpy_to_matrix(rpy: [f64; 3]) -> Mat3 {
+    let (sr, cr) = rpy[0].sin_cos();
+    let (sp, cp) = rpy[1].sin_cos();
+    let (sy, cy) = rpy[2].sin_cos();
+    Mat3::new(
+        cy * cp,
+        cy * sp * sr - sy * cr,
+        cy * sp * cr + sy * sr,
+        sy * cp,
+        sy * sp * sr + cy * cr,
+        sy * sp * cr - cy * sr,
+        -sp,
+        cp * sr,
+        cp * cr,
+    )
+}
+
+/// Rotation matrix of a quaternion stored `(x, y, z, w)`; the quaternion is normalised first.
+pub fn quaternion_xyzw_to_matrix(q: [f64; 4]) -> Mat3 {
+    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+    let (x, y, z, w) = (q[0] / n, q[1] / n, q[2] / n, q[3] / n);
+    let (xx, yy, zz) = (x * x, y * y, z * z);
+    let (xy, xz, yz) = (x * y, x * z, y * z);
+    let (wx, wy, wz) = (w * x, w * y, w * z);
+    Mat3::new(
+        1.0 - 2.0 * (yy + zz),
+        2.0 * (xy - wz),
+        2.0 * (xz + wy),
+        2.0 * (xy + wz),
+        1.0 - 2.0 * (xx + zz),
+        2.0 * (yz - wx),
+        2.0 * (xz - wy),
+        2.0 * (yz + wx),
+        1.0 - 2.0 * (xx + yy),
+    )
+}
+
+/// Unit quaternion `(x, y, z, w)` of a rotation matrix.
+pub fn matrix_to_quaternion_xyzw(r: &Mat3) -> [f64; 4] {
+    let q = UnitQuaternion::from_matrix(r);
+    [q.i, q.j, q.k, q.w]
+}
+
+/// Rotation `exp([ω]×)` (Rodrigues), accurate for small angles.
+pub fn exp3(w: &Vec3) -> Mat3 {
+    let t2 = w.norm_squared();
+    let t = t2.sqrt();
+    let (a, b) = if t < 1e-4 {
+        // Taylor series of sin t / t and (1 - cos t) / t².
+        (1.0 - t2 / 6.0, 0.5 - t2 / 24.0)
+    } else {
+        (t.sin() / t, (1.0 - t.cos()) / t2)
+    };
+    let k = skew(w);
+    Mat3::identity() + k * a + k * k * b
+}
+
+/// Rotation about the unit `axis` by `angle` (Rodrigues with precomputed sine and cosine).
+#[inline]
+pub fn axis_angle_matrix(axis: &Vec3, sin: f64, cos: f64) -> Mat3 {
+    let k = skew(axis);
+    let c1 = 1.0 - cos;
+    Mat3::identity() * cos + k * sin + axis * axis.transpose() * c1
+}
+
+/// SE(3) exponential of a twist `(v, ω)`: the placement reached by moving along the constant
+/// body twist for unit time (Pinocchio's `exp6`).
+pub fn exp6(m: &Motion) -> Se3 {
+    let w = &m.angular;
+    let t2 = w.norm_squared();
+    let t = t2.sqrt();
+    // V = I + (1 - cos t)/t² [ω] + (t - sin t)/t³ [ω]².
+    let (b, c) = if t < 1e-4 {
+        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
+    } else {
+        ((1.0 - t.cos()) / t2, (t - t.sin()) / (t2 * t))
+    };
+    let k = skew(w);
+    let k2 = k * k;
+    let v = Mat3::identity() + k * b + k2 * c;
+    Se3::new(exp3(w), v * m.linear)
+}
+
+/// Rotation vector of a unit quaternion `(x, y, z, w)`: robust for every angle up to π.
+pub fn log_quaternion_xyzw(q: [f64; 4]) -> Vec3 {
+    let (mut x, mut y, mut z, mut w) = (q[0], q[1], q[2], q[3]);
+    if w < 0.0 {
+        // q and −q are the same rotation; take the one with the smaller angle.
+        x = -x;
+        y = -y;
+        z = -z;
+        w = -w;
+    }
+    let s = (x * x + y * y + z * z).sqrt();
+    let angle = 2.0 * s.atan2(w);
+    // angle / s → 2 / w as s → 0.
+    let k = if s < 1e-8 { 2.0 / w } else { angle / s };
+    Vec3::new(x * k, y * k, z * k)
+}
+
+/// SE(3) logarithm: the twist `m` with `exp6(m) = x` (Pinocchio's `log6`); `x.rotation`'s angle
+/// must be below π for a unique answer.
+pub fn log6(x: &Se3) -> Motion {
+    let w = log_quaternion_xyzw(matrix_to_quaternion_xyzw(&x.rotation));
+    log6_with_rotation_vector(&w, &x.translation)
+}
+
+/// `log6` when the rotation vector is already known.
+pub fn log6_with_rotation_vector(w: &Vec3, p: &Vec3) -> Motion {
+    let t2 = w.norm_squared();
+    let t = t2.sqrt();
+    // V⁻¹ = I − ½[ω] + (1/t²)(1 − t sin t / (2 (1 − cos t))) [ω]².
+    let d = if t < 1e-4 {
+        1.0 / 12.0 + t2 / 720.0
+    } else {
+        (1.0 - t * t.sin() / (2.0 * (1.0 - t.cos()))) / t2
+    };
+    let k = skew(w);
+    let vinv = Mat3::identity() - k * 0.5 + k * k * d;
+    Motion::new(vinv * p, *w)
+}
+
+/// Rigid-body inertia in its own frame: mass, centre of mass, rotational inertia about the
+/// centre of mass (axes of the frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre of mass, m.
+    pub com: Vec3,
+    /// Rotational inertia about the centre of mass, kg·m².
+    pub inertia_com: Mat3,
+}
+
+impl Default for Inertia {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
+
+impl Inertia {
+    /// No mass.
+    pub const ZERO: Inertia = Inertia {
+        mass: 0.0,
+        com: Vec3::new(0.0, 0.0, 0.0),
+        inertia_com: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// Builds from mass, centre of mass and inertia about it.
+    pub fn new(mass: f64, com: Vec3, inertia_com: Mat3) -> Self {
+        Self {
+            mass,
+            com,
+            inertia_com,
+        }
+    }
+
+    /// A point mass at `com`.
+    pub fn point(mass: f64, com: Vec3) -> Self {
+        Self::new(mass, com, Mat3::zeros())
+    }
+
+    /// The same body expressed in frame a, given `x_a_b` (this inertia is in frame b).
+    pub fn transformed(&self, x_a_b: &Se3) -> Inertia {
+        let r = &x_a_b.rotation;
+        Inertia {
+            mass: self.mass,
+            com: x_a_b.act_point(&self.com),
+            inertia_com: r * self.inertia_com * r.transpose(),
+        }
+    }
+
+    /// The union of two bodies expressed in the same frame (parallel-axis theorem).
+    pub fn combined(&self, other: &Inertia) -> Inertia {
+        let m = self.mass + other.mass;
+        if m <= 0.0 {
+            return Inertia::ZERO;
+        }
+        let c = (self.com * self.mass + other.com * other.mass) / m;
+        let shift = |i: &Inertia| {
+            let d = i.com - c;
+            // I_c + m (|d|² E − d dᵀ)
+            i.inertia_com + (Mat3::identity() * d.norm_squared() - d * d.transpose()) * i.mass
+        };
+        Inertia::new(m, c, shift(self) + shift(other))
+    }
+
+    /// This inertia about the origin of its frame: `(m, m c, I_o)`.
+    pub fn to_spatial(&self) -> SpatialInertia {
+        let h = self.com * self.mass;
+        let c = &self.com;
+        SpatialInertia {
+            mass: self.mass,
+            h,
+            inertia_origin: self.inertia_com
+                + (Mat3::identity() * c.norm_squared() - c * c.transpose()) * self.mass,
+        }
+    }
+}
+
+/// A mass distribution referred to a frame origin: `(m, h = m c, I_o)`, with `I_o` the
+/// rotational inertia about the origin. Sums of these are composite bodies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpatialInertia {
+    /// Mass, kg.
+    pub mass: f64,
+    /// First moment of mass `m c`, kg·m.
+    pub h: Vec3,
+    /// Rotational inertia about the frame origin, kg·m².
+    pub inertia_origin: Mat3,
+}
+
+impl Default for SpatialInertia {
+    fn default() -> Self {
+        Self::ZERO
+    }
+}
+
+impl SpatialInertia {
+    /// No mass.
+    pub const ZERO: SpatialInertia = SpatialInertia {
+        mass: 0.0,
+        h: Vec3::new(0.0, 0.0, 0.0),
+        inertia_origin: Mat3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// Momentum `I · m`: `(m v − h × ω, I_o ω + h × v)`.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force {
+            linear: m.linear * self.mass - self.h.cross(&m.angular),
+            angular: self.inertia_origin * m.angular + self.h.cross(&m.linear),
+        }
+    }
+
+    /// The 6×6 matrix `[[m E, −[h]×], [[h]×, I_o]]`.
+    pub fn to_matrix(&self) -> Mat6 {
+        let mut out = Mat6::zeros();
+        let hx = skew(&self.h);
+        out.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(Mat3::identity() * self.mass));
+        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-hx));
+        out.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx);
+        out.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&self.inertia_origin);
+        out
+    }
+
+    /// Centre of mass `h / m` (zero for a massless distribution).
+    pub fn com(&self) -> Vec3 {
+        if self.mass > 0.0 {
+            self.h / self.mass
+        } else {
+            Vec3::zeros()
+        }
+    }
+}
+
+impl AddAssign for SpatialInertia {
+    #[inline]
+    fn add_assign(&mut self, o: SpatialInertia) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.inertia_origin += o.inertia_origin;
+    }
+}
+
+impl Add for SpatialInertia {
+    type Output = SpatialInertia;
+    #[inline]
+    fn add(mut self, o: SpatialInertia) -> SpatialInertia {
+        self += o;
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn m(a: [f64; 6]) -> Motion {
+        Motion::new(Vec3::new(a[0], a[1], a[2]), Vec3::new(a[3], a[4], a[5]))
+    }
+
+    #[test]
+    fn exp_log_roundtrip() {
+        let t = m([0.3, -0.2, 0.5, 0.7, -1.1, 0.4]);
+        let x = exp6(&t);
+        let back = log6(&x);
+        assert!((back.to_vector() - t.to_vector()).norm() < 1e-12);
+        let small = m([1e-3, 2e-3, -1e-3, 1e-6, -2e-6, 3e-7]);
+        let back = log6(&exp6(&small));
+        assert!((back.to_vector() - small.to_vector()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn motion_matrix_matches_action() {
+        let x = Se3::new(exp3(&Vec3::new(0.4, -0.3, 1.2)), Vec3::new(0.1, 2.0, -0.7));
+        let t = m([0.3, -0.2, 0.5, 0.7, -1.1, 0.4]);
+        let a = x.to_motion_matrix() * t.to_vector();
+        assert!((a - x.act_motion(&t).to_vector()).norm() < 1e-13);
+        let back = x.act_inv_motion(&x.act_motion(&t));
+        assert!((back.to_vector() - t.to_vector()).norm() < 1e-13);
+        // Power is frame invariant.
+        let f = Force::new(Vec3::new(1.0, -2.0, 0.5), Vec3::new(0.3, 0.1, -0.9));
+        let p1 = t.dot(&f);
+        let p2 = x.act_motion(&t).dot(&x.act_force(&f));
+        assert!((p1 - p2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn spatial_inertia_matrix_matches_product() {
+        let i = Inertia::new(
+            2.5,
+            Vec3::new(0.1, -0.2, 0.05),
+            Mat3::new(0.3, 0.01, 0.0, 0.01, 0.2, 0.02, 0.0, 0.02, 0.25),
+        )
+        .to_spatial();
+        let t = m([0.3, -0.2, 0.5, 0.7, -1.1, 0.4]);
+        let a = i.to_matrix() * t.to_vector();
+        assert!((a - i.mul_motion(&t).to_vector()).norm() < 1e-13);
+        assert!((i.to_matrix() - i.to_matrix().transpose()).norm() < 1e-15);
+    }
+}
