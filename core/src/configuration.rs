@@ -94,7 +94,7 @@ pub fn check_state(model: &Model, q: &[f64], v: Option<&[f64]>, tau: Option<&[f6
         check_finite("tau", t)?;
     }
     if model.is_floating() {
-        let n = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
+        let n = crate::math::sqrt(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]);
         if (n - 1.0).abs() > 1e-6 {
             return Err(CoreError::BadQuaternion { norm: n });
         }

@@ -25,6 +25,7 @@ pub mod error;
 pub mod jacobian;
 pub mod kinematics;
 pub mod legs;
+pub mod math;
 pub mod model;
 pub mod rnea;
 pub mod spatial;

@@ -696,7 +696,7 @@ impl ModelBuilder {
 pub fn joint_transform(joint: &Joint, qi: f64) -> Se3 {
     match joint.kind {
         JointKind::Revolute | JointKind::Continuous => {
-            let (s, c) = qi.sin_cos();
+            let (s, c) = crate::math::sin_cos(qi);
             let r = crate::spatial::axis_angle_matrix(&joint.axis, s, c);
             Se3::new(joint.placement.rotation * r, joint.placement.translation)
         }

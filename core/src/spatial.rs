@@ -9,6 +9,7 @@
 //! * [`SpatialInertia`]: the same distribution expressed about another origin as
 //!   `(m, h = m c, I_o)`; it is linear in the mass distribution, so composite bodies are sums.
 
+use crate::math::{atan2, cos, sin, sin_cos, sqrt};
 use core::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 
@@ -327,9 +328,9 @@ impl Se3 {
 
 /// URDF roll-pitch-yaw to a rotation matrix: `Rz(y) Ry(p) Rx(r)`.
 pub fn rpy_to_matrix(rpy: [f64; 3]) -> Mat3 {
-    let (sr, cr) = rpy[0].sin_cos();
-    let (sp, cp) = rpy[1].sin_cos();
-    let (sy, cy) = rpy[2].sin_cos();
+    let (sr, cr) = sin_cos(rpy[0]);
+    let (sp, cp) = sin_cos(rpy[1]);
+    let (sy, cy) = sin_cos(rpy[2]);
     Mat3::new(
         cy * cp,
         cy * sp * sr - sy * cr,
@@ -345,7 +346,7 @@ pub fn rpy_to_matrix(rpy: [f64; 3]) -> Mat3 {
 
 /// Rotation matrix of a quaternion stored `(x, y, z, w)`; the quaternion is normalised first.
 pub fn quaternion_xyzw_to_matrix(q: [f64; 4]) -> Mat3 {
-    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+    let n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     let (x, y, z, w) = (q[0] / n, q[1] / n, q[2] / n, q[3] / n);
     let (xx, yy, zz) = (x * x, y * y, z * z);
     let (xy, xz, yz) = (x * y, x * z, y * z);
@@ -372,12 +373,12 @@ pub fn matrix_to_quaternion_xyzw(r: &Mat3) -> [f64; 4] {
 /// Rotation `exp([ω]×)` (Rodrigues), accurate for small angles.
 pub fn exp3(w: &Vec3) -> Mat3 {
     let t2 = w.norm_squared();
-    let t = t2.sqrt();
+    let t = sqrt(t2);
     let (a, b) = if t < 1e-4 {
         // Taylor series of sin t / t and (1 - cos t) / t².
         (1.0 - t2 / 6.0, 0.5 - t2 / 24.0)
     } else {
-        (t.sin() / t, (1.0 - t.cos()) / t2)
+        (sin(t) / t, (1.0 - cos(t)) / t2)
     };
     let k = skew(w);
     Mat3::identity() + k * a + k * k * b
@@ -396,12 +397,12 @@ pub fn axis_angle_matrix(axis: &Vec3, sin: f64, cos: f64) -> Mat3 {
 pub fn exp6(m: &Motion) -> Se3 {
     let w = &m.angular;
     let t2 = w.norm_squared();
-    let t = t2.sqrt();
+    let t = sqrt(t2);
     // V = I + (1 - cos t)/t² [ω] + (t - sin t)/t³ [ω]².
     let (b, c) = if t < 1e-4 {
         (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
     } else {
-        ((1.0 - t.cos()) / t2, (t - t.sin()) / (t2 * t))
+        ((1.0 - cos(t)) / t2, (t - sin(t)) / (t2 * t))
     };
     let k = skew(w);
     let k2 = k * k;
@@ -419,8 +420,8 @@ pub fn log_quaternion_xyzw(q: [f64; 4]) -> Vec3 {
         z = -z;
         w = -w;
     }
-    let s = (x * x + y * y + z * z).sqrt();
-    let angle = 2.0 * s.atan2(w);
+    let s = sqrt(x * x + y * y + z * z);
+    let angle = 2.0 * atan2(s, w);
     // angle / s → 2 / w as s → 0.
     let k = if s < 1e-8 { 2.0 / w } else { angle / s };
     Vec3::new(x * k, y * k, z * k)
@@ -436,12 +437,12 @@ pub fn log6(x: &Se3) -> Motion {
 /// `log6` when the rotation vector is already known.
 pub fn log6_with_rotation_vector(w: &Vec3, p: &Vec3) -> Motion {
     let t2 = w.norm_squared();
-    let t = t2.sqrt();
+    let t = sqrt(t2);
     // V⁻¹ = I − ½[ω] + (1/t²)(1 − t sin t / (2 (1 − cos t))) [ω]².
     let d = if t < 1e-4 {
         1.0 / 12.0 + t2 / 720.0
     } else {
-        (1.0 - t * t.sin() / (2.0 * (1.0 - t.cos()))) / t2
+        (1.0 - t * sin(t) / (2.0 * (1.0 - cos(t)))) / t2
     };
     let k = skew(w);
     let vinv = Mat3::identity() - k * 0.5 + k * k * d;
