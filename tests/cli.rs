@@ -1,0 +1,172 @@
+//! The `cojump` binary: output shape, agreement with the library, one-line errors.
+
+use std::process::Command;
+
+use cojump::core::aba::aba;
+use cojump::core::{Data, Model};
+use serde_json::Value;
+
+fn root() -> String {
+    env!("CARGO_MANIFEST_DIR").to_string()
+}
+
+fn cojump(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cojump"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str, contents: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("cojump-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, contents).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn describes_the_model() {
+    let (code, out, err) = cojump(&["dynamics", "--urdf", "robots/go1.urdf"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let m = &v["model"];
+    assert_eq!(m["name"], "go1");
+    assert_eq!(m["nq"], 19);
+    assert_eq!(m["nv"], 18);
+    assert_eq!(m["joints"].as_array().unwrap().len(), 12);
+    assert_eq!(m["joints"][0], "FL_hip_joint");
+    assert_eq!(m["bodies"][0], "trunk");
+    let mass = m["mass"].as_f64().unwrap();
+    assert!(
+        (mass
+            - Model::from_urdf_file(format!("{}/robots/go1.urdf", root()))
+                .unwrap()
+                .mass())
+        .abs()
+            < 1e-12
+    );
+    assert!(v.get("results").is_none());
+}
+
+#[test]
+fn evaluates_states_like_the_library() {
+    let model = Model::from_urdf_file(format!("{}/robots/aliengo.urdf", root())).unwrap();
+    let mut q = model.neutral();
+    q[2] = 0.5;
+    q[3..7].copy_from_slice(&[0.1, -0.2, 0.05, (1.0f64 - 0.01 - 0.04 - 0.0025).sqrt()]);
+    for (k, x) in q.iter_mut().enumerate().skip(7) {
+        *x = 0.1 * (k as f64).sin() - 1.0 * ((k - 7) % 3 == 2) as i32 as f64;
+    }
+    let v: Vec<f64> = (0..model.nv).map(|k| 0.3 * (k as f64).cos()).collect();
+    let tau: Vec<f64> = (0..model.nv)
+        .map(|k| 2.0 * (k as f64 * 0.7).sin())
+        .collect();
+    let states = serde_json::json!({"states": [{"q": q, "v": v, "tau": tau}, {"q": model.neutral(), "v": vec![0.0; 18], "tau": vec![0.0; 18]}]});
+    let path = tmp("states.json", &states.to_string());
+    let (code, out, err) = cojump(&[
+        "dynamics",
+        "--urdf",
+        "robots/aliengo.urdf",
+        "--states",
+        &path,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let doc: Value = serde_json::from_str(&out).unwrap();
+    let results = doc["results"].as_array().unwrap();
+    assert_eq!(results.len(), 2);
+    let mut data = Data::new(&model);
+    let want = aba(&model, &mut data, &q, &v, &tau, None).unwrap();
+    for k in 0..model.nv {
+        let got = results[0]["qdd"][k].as_f64().unwrap();
+        assert!(
+            (got - want[k]).abs() <= 1e-12 * want[k].abs().max(1.0),
+            "qdd[{k}]"
+        );
+    }
+    let mm = results[0]["mass_matrix"].as_array().unwrap();
+    assert_eq!(mm.len(), 18);
+    assert_eq!(mm[0].as_array().unwrap().len(), 18);
+    // At rest in the neutral pose the bias is pure gravity: the base's vertical force equals
+    // the weight (expressed in the base frame, identity orientation).
+    let bias_z = results[1]["bias"][2].as_f64().unwrap();
+    assert!((bias_z - model.mass() * 9.81).abs() < 1e-9, "{bias_z}");
+    assert_eq!(results[1]["com"].as_array().unwrap().len(), 3);
+}
+
+fn assert_one_line_error(args: &[&str], needle: &str) {
+    let (code, out, err) = cojump(args);
+    assert_ne!(code, 0, "should fail: {args:?}");
+    assert!(out.is_empty(), "nothing on stdout: {out}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "one line: {err}");
+    assert!(lines[0].contains(needle), "expected '{needle}' in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn bad_inputs_fail_with_one_line() {
+    assert_one_line_error(
+        &["dynamics", "--urdf", "robots/missing.urdf"],
+        "robots/missing.urdf",
+    );
+    let malformed = tmp("bad.urdf", "<robot name=\"x\"><link name=\"a\">");
+    assert_one_line_error(&["dynamics", "--urdf", &malformed], "malformed URDF");
+    let negative = tmp(
+        "neg.urdf",
+        r#"<robot name="x"><link name="a"><inertial><mass value="-2"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>"#,
+    );
+    assert_one_line_error(&["dynamics", "--urdf", &negative], "link \"a\": mass");
+    let short = tmp(
+        "short.json",
+        r#"{"states": [{"q": [0, 0, 0, 0, 0, 0, 1], "v": [], "tau": []}]}"#,
+    );
+    assert_one_line_error(
+        &["dynamics", "--urdf", "robots/go1.urdf", "--states", &short],
+        "states[0].q: expected length 19, got 7",
+    );
+    let zeros = |n: usize| vec!["0"; n].join(",");
+    let nan = tmp(
+        "nan.json",
+        &format!(
+            r#"{{"states": [{{"q": [0,0,0,0,0,0,1,{}], "v": [{}], "tau": [1e999,{}]}}]}}"#,
+            zeros(12),
+            zeros(18),
+            zeros(17)
+        ),
+    );
+    assert_one_line_error(
+        &["dynamics", "--urdf", "robots/go1.urdf", "--states", &nan],
+        "malformed states file",
+    );
+    let quat = tmp(
+        "quat.json",
+        &format!(
+            r#"{{"states": [{{"q": [0,0,0,0,0,0,2,{}], "v": [{}], "tau": [{}]}}]}}"#,
+            zeros(12),
+            zeros(18),
+            zeros(18)
+        ),
+    );
+    assert_one_line_error(
+        &["dynamics", "--urdf", "robots/go1.urdf", "--states", &quat],
+        "states[0].q[3..7]: base quaternion",
+    );
+    let unknown = tmp("unknown.json", r#"{"states": [], "extra": 1}"#);
+    assert_one_line_error(
+        &[
+            "dynamics",
+            "--urdf",
+            "robots/go1.urdf",
+            "--states",
+            &unknown,
+        ],
+        "unknown field",
+    );
+}
