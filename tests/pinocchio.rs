@@ -1,0 +1,277 @@
+//! Independent reference: FK, frame velocities, Jacobians, J̇v, RNEA, CRBA, ABA, centre of
+//! mass, energies and momentum of every robot file agree with Pinocchio (PyPI `pin`, run by
+//! `tests/reference/pinocchio_ref.py`) to 1e-8 relative on 100 random states each.
+//!
+//! The Python interpreter is `$COJUMP_REF_PYTHON`, else `.venv-ref/bin/python` (made by
+//! `scripts/setup-reference.sh`). Without it the test is skipped with a notice — unless
+//! `COJUMP_REQUIRE_REFERENCE=1` (set by `.ci/run`), where a missing reference fails.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use cojump::core::aba::aba;
+use cojump::core::crba::crba;
+use cojump::core::energy::{center_of_mass, kinetic_energy, potential_energy, spatial_momentum};
+use cojump::core::jacobian::{frame_acceleration_bias, frame_jacobian_dense, frame_velocity};
+use cojump::core::kinematics::{forward_kinematics_velocity, update_frames};
+use cojump::core::model::{FrameKind, JointKind};
+use cojump::core::rnea::{nonlinear_effects, rnea};
+use cojump::core::{Data, Model};
+use serde_json::{json, Value};
+
+const STATES: usize = 100;
+const TOL: f64 = 1e-8;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn python() -> Option<PathBuf> {
+    let p = std::env::var_os("COJUMP_REF_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join(".venv-ref/bin/python"));
+    let ok = p.exists()
+        && Command::new(&p)
+            .args(["-c", "import pinocchio"])
+            .output()
+            .map(|o| o.status.success())
+            .unwrap_or(false);
+    if ok {
+        Some(p)
+    } else if std::env::var_os("COJUMP_REQUIRE_REFERENCE").is_some() {
+        panic!("Pinocchio reference required but {} cannot import pinocchio; run scripts/setup-reference.sh", p.display());
+    } else {
+        eprintln!(
+            "SKIPPED: no Pinocchio at {} (run scripts/setup-reference.sh)",
+            p.display()
+        );
+        None
+    }
+}
+
+/// xorshift64*, so the states are reproducible from the seed in a failure message.
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn sym(&mut self, s: f64) -> f64 {
+        s * (2.0 * self.uniform() - 1.0)
+    }
+}
+
+struct State {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+fn random_state(model: &Model, rng: &mut Rng) -> State {
+    let mut q = model.neutral();
+    for k in 0..3 {
+        q[k] = rng.sym(1.0);
+    }
+    let quat: Vec<f64> = (0..4).map(|_| rng.sym(1.0)).collect();
+    let n = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
+    for k in 0..4 {
+        q[3 + k] = quat[k] / n;
+    }
+    for j in model.joints.iter().skip(2) {
+        let (lo, hi) = match j.kind {
+            JointKind::Revolute => (j.limits.lower, j.limits.upper),
+            _ => (-3.0, 3.0),
+        };
+        q[j.idx_q] = lo + (hi - lo) * rng.uniform();
+    }
+    let v = (0..model.nv).map(|_| rng.sym(3.0)).collect();
+    let a = (0..model.nv).map(|_| rng.sym(10.0)).collect();
+    let tau = (0..model.nv).map(|_| rng.sym(20.0)).collect();
+    State { q, v, a, tau }
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(a) => a.iter().flat_map(floats).collect(),
+        Value::Number(n) => vec![n.as_f64().unwrap()],
+        other => panic!("not a number: {other}"),
+    }
+}
+
+fn rel_err(ours: &[f64], theirs: &[f64]) -> f64 {
+    assert_eq!(ours.len(), theirs.len());
+    let num = ours
+        .iter()
+        .zip(theirs)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    num / theirs.iter().map(|x| x.abs()).fold(1.0, f64::max)
+}
+
+fn compare_robot(py: &PathBuf, robot: &str) {
+    let urdf = root().join(format!("robots/{robot}.urdf"));
+    let mut model = Model::from_urdf_file(&urdf).unwrap();
+    for j in 2..model.njoints() {
+        model.set_armature(j, 0.001 * j as f64).unwrap();
+    }
+    let seed = 0x5eed_0000 + robot.len() as u64;
+    let mut rng = Rng(seed);
+    let states: Vec<State> = (0..STATES)
+        .map(|_| random_state(&model, &mut rng))
+        .collect();
+    let frames: Vec<&str> = model
+        .frames
+        .iter()
+        .filter(|f| f.kind == FrameKind::Link)
+        .map(|f| f.name.as_str())
+        .collect();
+    let input = json!({
+        "urdf": urdf,
+        "gravity": [0.0, 0.0, -9.81],
+        "joint_order": model.actuated_joint_names(),
+        "armature": model.joints[2..].iter().map(|j| j.armature).collect::<Vec<_>>(),
+        "frames": frames,
+        "states": states.iter().map(|s| json!({"q": s.q, "v": s.v, "a": s.a, "tau": s.tau})).collect::<Vec<_>>(),
+    });
+    let dir = std::env::temp_dir().join(format!("cojump-pin-{}-{robot}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (inp, outp) = (dir.join("in.json"), dir.join("out.json"));
+    std::fs::write(&inp, input.to_string()).unwrap();
+    let run = Command::new(py)
+        .arg(root().join("tests/reference/pinocchio_ref.py"))
+        .arg(&inp)
+        .arg(&outp)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        run.status.success(),
+        "{robot}: reference script failed: {stderr}"
+    );
+    assert!(
+        !stderr.contains("WARNING"),
+        "{robot}: reference self-check: {stderr}"
+    );
+    let out: Value = serde_json::from_str(&std::fs::read_to_string(&outp).unwrap()).unwrap();
+    assert_eq!(out["nv"], model.nv);
+    assert!(
+        (out["mass"].as_f64().unwrap() - model.mass()).abs() < 1e-10,
+        "{robot}: total mass"
+    );
+
+    let mut data = Data::new(&model);
+    let mut failures = Vec::new();
+    let mut worst = 0.0f64;
+    for (i, (s, r)) in states
+        .iter()
+        .zip(out["states"].as_array().unwrap())
+        .enumerate()
+    {
+        let mut check = |what: String, ours: Vec<f64>, theirs: Vec<f64>| {
+            let e = rel_err(&ours, &theirs);
+            worst = worst.max(e);
+            if !(e <= TOL) {
+                failures.push(format!(
+                    "robot {robot}, state {i} (seed {seed:#x}, q = {:?}): {what} rel err {e:.2e}",
+                    s.q
+                ));
+            }
+        };
+        forward_kinematics_velocity(&model, &mut data, &s.q, &s.v).unwrap();
+        update_frames(&model, &mut data);
+        for name in &frames {
+            let f = model.frame_id(name).unwrap();
+            let rf = &r["frames"][*name];
+            let x = &data.x_world_frame[f];
+            let rot: Vec<f64> = (0..3)
+                .flat_map(|row| (0..3).map(move |c| (row, c)))
+                .map(|(row, c)| x.rotation[(row, c)])
+                .collect();
+            check(format!("FK rotation of {name}"), rot, floats(&rf["R"]));
+            check(
+                format!("FK position of {name}"),
+                x.translation.as_slice().to_vec(),
+                floats(&rf["p"]),
+            );
+            check(
+                format!("velocity of {name}"),
+                frame_velocity(&model, &data, f)
+                    .to_vector()
+                    .as_slice()
+                    .to_vec(),
+                floats(&rf["v"]),
+            );
+            let jac = frame_jacobian_dense(&model, &data, f);
+            let rows: Vec<f64> = (0..6)
+                .flat_map(|row| (0..model.nv).map(move |c| (row, c)))
+                .map(|(row, c)| jac[(row, c)])
+                .collect();
+            check(format!("Jacobian of {name}"), rows, floats(&rf["J"]));
+            let ab = frame_acceleration_bias(&model, &data, f);
+            check(
+                format!("J̇v of {name}"),
+                ab.as_slice().to_vec(),
+                floats(&rf["a_bias"])[..3].to_vec(),
+            );
+        }
+        let tau = rnea(&model, &mut data, &s.q, &s.v, &s.a, None)
+            .unwrap()
+            .as_slice()
+            .to_vec();
+        check("RNEA".into(), tau, floats(&r["rnea"]));
+        let nle = nonlinear_effects(&model, &mut data, &s.q, &s.v)
+            .unwrap()
+            .as_slice()
+            .to_vec();
+        check("nonlinear effects".into(), nle, floats(&r["nle"]));
+        let m = crba(&model, &mut data, &s.q).unwrap();
+        let rows: Vec<f64> = (0..model.nv)
+            .flat_map(|row| (0..model.nv).map(move |c| (row, c)))
+            .map(|(row, c)| m[(row, c)])
+            .collect();
+        check("CRBA mass matrix".into(), rows, floats(&r["crba"]));
+        let qdd = aba(&model, &mut data, &s.q, &s.v, &s.tau, None)
+            .unwrap()
+            .as_slice()
+            .to_vec();
+        check("ABA".into(), qdd, floats(&r["aba"]));
+        let com = center_of_mass(&model, &mut data, &s.q).unwrap();
+        check(
+            "centre of mass".into(),
+            com.as_slice().to_vec(),
+            floats(&r["com"]),
+        );
+        let ke = kinetic_energy(&model, &mut data, &s.q, &s.v).unwrap();
+        check("kinetic energy".into(), vec![ke], floats(&r["kinetic"]));
+        let pe = potential_energy(&model, &mut data, &s.q).unwrap();
+        check("potential energy".into(), vec![pe], floats(&r["potential"]));
+        let h = spatial_momentum(&model, &mut data, &s.q, &s.v).unwrap();
+        check(
+            "spatial momentum".into(),
+            h.to_vector().as_slice().to_vec(),
+            floats(&r["momentum"]),
+        );
+    }
+    eprintln!(
+        "{robot}: {STATES} states, {} link frames, worst rel err {worst:.2e} (Pinocchio {})",
+        frames.len(),
+        out["pinocchio_version"]
+    );
+    assert!(
+        failures.is_empty(),
+        "{} mismatches, first: {}",
+        failures.len(),
+        failures[..failures.len().min(5)].join("\n")
+    );
+}
+
+#[test]
+fn agrees_with_pinocchio_on_every_robot_file() {
+    let Some(py) = python() else { return };
+    for robot in ["go1", "go2", "aliengo", "js01"] {
+        compare_robot(&py, robot);
+    }
+}
