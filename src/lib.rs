@@ -9,3 +9,7 @@
 pub use cojump_core as core;
 
 pub mod cli;
+pub mod robots;
+
+#[cfg(feature = "native")]
+pub use cojump_native as native;

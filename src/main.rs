@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use cojump::cli;
+use cojump::cli::{self, CliError};
 
 #[derive(Parser)]
 #[command(
@@ -28,16 +28,94 @@ enum Command {
         #[arg(long)]
         states: Option<PathBuf>,
     },
+    /// Simulate a scene file (see configs/scene-stack.toml) and write the trajectory as JSON.
+    Sim {
+        /// Scene file (TOML).
+        #[arg(long)]
+        scene: PathBuf,
+        /// Simulated duration, s.
+        #[arg(long, default_value_t = 2.0)]
+        seconds: f64,
+        /// Output trajectory file (JSON), written atomically.
+        #[arg(long)]
+        out: PathBuf,
+        /// Physics backend.
+        #[arg(long, default_value = "native")]
+        backend: String,
+        /// Contact solver: fast or clarabel.
+        #[arg(long, default_value = "fast")]
+        solver: String,
+    },
+    /// Time the standard scenes (µs per 5 ms substep).
+    Bench {
+        /// Physics backend.
+        #[arg(long, default_value = "native")]
+        backend: String,
+        /// Contact solver: fast or clarabel.
+        #[arg(long, default_value = "fast")]
+        solver: String,
+        /// Substeps per repetition.
+        #[arg(long, default_value_t = 2000)]
+        substeps: usize,
+        /// Timed repetitions (the median is reported).
+        #[arg(long, default_value_t = 5)]
+        repetitions: usize,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
+    match command {
+        Command::Dynamics { urdf, states } => {
+            cli::dynamics::run(&urdf, states.as_deref()).map(Some)
+        }
+        Command::Sim {
+            scene,
+            seconds,
+            out,
+            backend,
+            solver,
+        } => {
+            if !(seconds.is_finite() && seconds >= 0.0) {
+                return Err(CliError(format!("--seconds must be ≥ 0, got {seconds}")));
+            }
+            let prep = cli::sim::prepare(&scene)?;
+            let make = cli::bench::backend_factory(&backend, &solver)?;
+            let mut sim = make(&prep.scene)?;
+            let traj = cli::sim::simulate(sim.as_mut(), &prep, seconds)?;
+            cli::sim::write_atomic(&out, &traj.to_string())?;
+            eprintln!(
+                "wrote {} ({} samples)",
+                out.display(),
+                traj["time"].as_array().map_or(0, |t| t.len())
+            );
+            Ok(None)
+        }
+        Command::Bench {
+            backend,
+            solver,
+            substeps,
+            repetitions,
+            json,
+        } => {
+            if substeps == 0 || repetitions == 0 {
+                return Err(CliError("--substeps and --repetitions must be ≥ 1".into()));
+            }
+            let doc = cli::bench::run(&backend, &solver, substeps, repetitions, json)?;
+            Ok(json.then_some(doc))
+        }
+    }
 }
 
 fn main() -> ExitCode {
     let args = Cli::parse();
-    let result = match args.command {
-        Command::Dynamics { urdf, states } => cli::dynamics::run(&urdf, states.as_deref()),
-    };
-    match result {
-        Ok(json) => {
-            println!("{json}");
+    match run(args.command) {
+        Ok(out) => {
+            if let Some(json) = out {
+                println!("{json}");
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -173,7 +173,7 @@ fn compare_robot(py: &PathBuf, robot: &str) {
         let mut check = |what: String, ours: Vec<f64>, theirs: Vec<f64>| {
             let e = rel_err(&ours, &theirs);
             worst = worst.max(e);
-            if !(e <= TOL) {
+            if e.is_nan() || e > TOL {
                 failures.push(format!(
                     "robot {robot}, state {i} (seed {seed:#x}, q = {:?}): {what} rel err {e:.2e}",
                     s.q

@@ -1,66 +1,119 @@
-//! Composite-rigid-body algorithm (RBDA Table 6.2) in world coordinates, and the sparse
-//! `M = Lᵀ D L` factorisation that exploits the tree (RBDA §6.5, MuJoCo's `mj_factorM`): no
-//! fill-in, cost O(n d²) for tree depth d.
+//! Composite-rigid-body algorithm (RBDA Table 6.2) in local joint frames, as Pinocchio does,
+//! and the sparse `M = Lᵀ D L` factorisation that exploits the tree (RBDA §6.5, MuJoCo's
+//! `mj_factorM`): no fill-in, cost O(n d²) for tree depth d.
 //!
-//! Inputs ⇒ outputs: `q` ⇒ `mass_matrix` (with armature on the diagonal);
-//! `mass_matrix` ⇒ `mass_factor`.
+//! Local frames: each composite inertia is accumulated in its joint's frame (one transform
+//! to the parent per body, cheap for a rotation about a coordinate axis); the force column
+//! `F = I_c S` of a dof is carried up its ancestor chain, and each ancestor's entry
+//! `M[λ, k] = S_λᵀ F` just reads a component of it.
+//!
+//! Inputs ⇒ outputs: `q` ⇒ `mass_matrix` (with armature on the diagonal), `inertia_crb`, and
+//! the position kinematics (`x_parent_joint`, `x_world_joint`, `s_world`, which callers such
+//! as the native stepper read after it); `mass_matrix` ⇒ `mass_factor`.
 
 use nalgebra::DMatrix;
 
 use crate::data::Data;
 use crate::error::{check_len, Result};
-use crate::kinematics::{positions, update_inertias};
-use crate::model::{Model, NO_DOF};
+use crate::kinematics::positions;
+use crate::model::{JointKind, Model, NO_DOF};
+use crate::rnea::{local_subspace, subspace_dot};
 
 /// Joint-space mass matrix `M(q)` (full symmetric, armature included).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>> {
     check_len("q", model.nq, q.len())?;
     data.check(model)?;
     positions(model, data, q);
-    update_inertias(model, data);
-    for i in 0..model.njoints() {
-        data.inertia_composite[i] = data.inertia_world[i];
+    let nj = model.njoints();
+    let nv = model.nv;
+    for i in 1..nj {
+        data.inertia_crb[i] = model.bodies[i].inertia_joint;
     }
-    for i in (1..model.njoints()).rev() {
-        let p = model.joints[i].parent;
-        let c = data.inertia_composite[i];
-        data.inertia_composite[p] += c;
-    }
-    let m = &mut data.mass_matrix;
-    for k in 0..model.nv {
-        let joint = model.dof_joint[k];
-        // Force needed to accelerate the whole subtree along dof k.
-        let f = data.inertia_composite[joint].mul_motion(&data.s_world[k]);
-        let mut j = k;
-        while j != NO_DOF {
-            let mjk = data.s_world[j].dot(&f);
-            m[(j, k)] = mjk;
-            m[(k, j)] = mjk;
-            j = model.dof_parent[j];
+    // Column-major nv × nv; entries off the ancestor chains stay zero from `Data::new`.
+    let m = data.mass_matrix.as_mut_slice();
+    let mut set = |r: usize, c: usize, x: f64| {
+        m[r + c * nv] = x;
+        m[c + r * nv] = x;
+    };
+    // Children come after parents, so a reverse sweep finds each composite complete.
+    for i in (1..nj).rev() {
+        let j = &model.joints[i];
+        let y = data.inertia_crb[i];
+        if j.kind == JointKind::FreeFlyer {
+            // The free-flyer's S is the identity in the base frame: its block is I_c itself.
+            let block = y.to_matrix();
+            for c in 0..6 {
+                for r in c..6 {
+                    set(j.idx_v + r, j.idx_v + c, block[(r, c)]);
+                }
+            }
+        } else {
+            let col = j.idx_v;
+            let mut f = y.mul_motion(&local_subspace(j));
+            set(col, col, subspace_dot(j, &f) + j.armature);
+            let mut child = i;
+            loop {
+                let cj = &model.joints[child];
+                let p = cj.parent;
+                if p == 0 {
+                    break;
+                }
+                f = data.x_parent_joint[child].act_force_kind(cj.rotation_kind, &f);
+                let pj = &model.joints[p];
+                if pj.kind == JointKind::FreeFlyer {
+                    // S_base = identity: the column's base rows are the force itself.
+                    for r in 0..3 {
+                        set(pj.idx_v + r, col, f.linear[r]);
+                        set(pj.idx_v + 3 + r, col, f.angular[r]);
+                    }
+                } else {
+                    set(pj.idx_v, col, subspace_dot(pj, &f));
+                }
+                child = p;
+            }
         }
-        m[(k, k)] += model.joints[joint].armature;
+        if j.parent != 0 {
+            let yp = y.transformed_kind(j.rotation_kind, &data.x_parent_joint[i]);
+            data.inertia_crb[j.parent] += yp;
+        }
     }
     Ok(&data.mass_matrix)
 }
 
 /// Factorises `data.mass_matrix` into `data.mass_factor = Lᵀ D L` (call after [`crba`]).
 ///
-/// Only entries on a dof's ancestor chain are touched: the tree gives no fill-in.
+/// Only entries on a dof's ancestor chain are touched: the tree gives no fill-in. The chains
+/// come precomputed ([`Model::dof_ancestors`]): the ancestors of ancestor `i` of `k` are
+/// the tail of `k`'s list, so the inner loops read independent indices instead of chasing
+/// `dof_parent` links one dependent load at a time.
 pub fn factorize_mass_matrix(model: &Model, data: &mut Data) {
-    let h = &mut data.mass_factor;
-    h.copy_from(&data.mass_matrix);
-    for k in (0..model.nv).rev() {
-        let mut i = model.dof_parent[k];
-        let hkk = h[(k, k)];
-        while i != NO_DOF {
-            let a = h[(k, i)] / hkk;
-            let mut j = i;
-            while j != NO_DOF {
-                h[(i, j)] -= a * h[(k, j)];
-                j = model.dof_parent[j];
+    let nv = model.nv;
+    let start = &model.dof_ancestor_start;
+    let anc = &model.dof_ancestors;
+    data.mass_factor.copy_from(&data.mass_matrix);
+    // Column-major: entry (r, c) at r + c nv. Ancestors have smaller indices, so every entry
+    // used is on or below the diagonal.
+    let h = data.mass_factor.as_mut_slice();
+    // What makes the unchecked accesses below sound: h is nv × nv, and every dof index in
+    // `dof_ancestors` is below nv (built so by `ModelBuilder::build`).
+    assert_eq!(h.len(), nv * nv, "mass_factor is nv × nv");
+    debug_assert!(anc.iter().all(|&j| j < nv));
+    for k in (0..nv).rev() {
+        let chain = &anc[start[k]..start[k + 1]];
+        let inv_hkk = 1.0 / h[k + k * nv];
+        for (ii, &i) in chain.iter().enumerate() {
+            // SAFETY: i, j, k < nv (asserted above), so every index is below nv².
+            unsafe {
+                // Row k's entries at i's ancestors are still unscaled here (scaled later,
+                // nearest ancestor first).
+                let hki = *h.get_unchecked(k + i * nv);
+                let a = hki * inv_hkk;
+                *h.get_unchecked_mut(i + i * nv) -= a * hki;
+                for &j in chain.get_unchecked(ii + 1..) {
+                    *h.get_unchecked_mut(i + j * nv) -= a * *h.get_unchecked(k + j * nv);
+                }
+                *h.get_unchecked_mut(k + i * nv) = a;
             }
-            h[(k, i)] = a;
-            i = model.dof_parent[i];
         }
     }
 }
@@ -68,24 +121,26 @@ pub fn factorize_mass_matrix(model: &Model, data: &mut Data) {
 /// Solves `M x = b` in place with the factor from [`factorize_mass_matrix`].
 pub fn solve_mass_matrix(model: &Model, data: &Data, x: &mut [f64]) -> Result<()> {
     check_len("x", model.nv, x.len())?;
-    let h = &data.mass_factor;
+    let nv = model.nv;
+    let h = data.mass_factor.as_slice();
+    let parent = &model.dof_parent;
     // Lᵀ y = b, leaves to root.
-    for k in (0..model.nv).rev() {
-        let mut i = model.dof_parent[k];
+    for k in (0..nv).rev() {
+        let mut i = parent[k];
         while i != NO_DOF {
-            x[i] -= h[(k, i)] * x[k];
-            i = model.dof_parent[i];
+            x[i] -= h[k + i * nv] * x[k];
+            i = parent[i];
         }
     }
-    for k in 0..model.nv {
-        x[k] /= h[(k, k)];
+    for k in 0..nv {
+        x[k] /= h[k + k * nv];
     }
     // L x = z, root to leaves.
-    for k in 0..model.nv {
-        let mut i = model.dof_parent[k];
+    for k in 0..nv {
+        let mut i = parent[k];
         while i != NO_DOF {
-            x[k] -= h[(k, i)] * x[i];
-            i = model.dof_parent[i];
+            x[k] -= h[k + i * nv] * x[i];
+            i = parent[i];
         }
     }
     Ok(())

@@ -3,7 +3,14 @@
 //!
 //! Naming: `_world` quantities use world axes and the world origin as reference point
 //! (Plücker coordinates in the world frame, as in Featherstone's "ground-frame" ABA and
-//! Pinocchio's `oYcrb`), which makes composite inertias plain sums.
+//! Pinocchio's `oYcrb`), which makes composite inertias plain sums. Unsuffixed quantities
+//! (`v`, `a`, `f`, `inertia_crb`) are local: body i's joint frame, about its origin
+//! (Pinocchio's `data.v`, `data.a_gf`, `data.f`, `data.Ycrb`).
+//!
+//! Who fills what: every algorithm that takes `q` fills the position kinematics
+//! (`x_parent_joint`, `x_world_joint`, `s_world`); forward kinematics with velocities and ABA
+//! also fill the velocity-level `_world` fields; RNEA and CRBA work in local frames and fill
+//! their local fields (`v`, `a`, `f`, `inertia_crb`).
 
 use alloc::vec;
 use alloc::vec::Vec;
@@ -22,14 +29,24 @@ pub struct Data {
     pub gravity: Vec3,
     /// `x_world_joint[i]`: joint i's frame in the world (Pinocchio's `oMi`).
     pub x_world_joint: Vec<Se3>,
+    /// `x_parent_joint[i]`: joint i's frame in its parent joint's frame at the current `q`
+    /// (Pinocchio's `liMi`; for the free-flyer, the base in the world).
+    pub x_parent_joint: Vec<Se3>,
     /// `x_world_frame[f]`: frame f in the world (Pinocchio's `oMf`), filled by
     /// [`crate::kinematics::update_frames`].
     pub x_world_frame: Vec<Se3>,
     /// Spatial velocity of body i (world axes, world origin).
     pub v_world: Vec<Motion>,
-    /// Spatial acceleration of body i from the last RNEA/ABA, including the fictitious
-    /// `−g` base acceleration that accounts for gravity.
+    /// Spatial acceleration of body i from the last ABA, including the fictitious `−g` base
+    /// acceleration that accounts for gravity.
     pub a_world: Vec<Motion>,
+    /// Spatial velocity of body i in its joint frame (RNEA).
+    pub v: Vec<Motion>,
+    /// Spatial acceleration of body i in its joint frame, including the fictitious `−g`
+    /// world acceleration that accounts for gravity (RNEA; Pinocchio's `a_gf`).
+    pub a: Vec<Motion>,
+    /// Net spatial force transmitted by joint i to body i, in joint i's frame (RNEA).
+    pub f: Vec<Force>,
     /// Spatial acceleration of body i at zero joint acceleration, without gravity: the velocity
     /// product terms that give `J̇ v`.
     pub a_bias_world: Vec<Motion>,
@@ -39,18 +56,18 @@ pub struct Data {
     pub c_world: Vec<Motion>,
     /// Inertia of body i about the world origin.
     pub inertia_world: Vec<SpatialInertia>,
-    /// Composite inertia of the subtree rooted at body i (CRBA).
-    pub inertia_composite: Vec<SpatialInertia>,
-    /// Net spatial force transmitted by joint i (RNEA).
-    pub f_world: Vec<Force>,
+    /// Composite inertia of the subtree rooted at body i, in joint i's frame about its origin
+    /// (CRBA; Pinocchio's `Ycrb`).
+    pub inertia_crb: Vec<SpatialInertia>,
     /// Joint torques (RNEA result).
     pub tau: DVector<f64>,
     /// Joint accelerations (ABA result).
     pub qdd: DVector<f64>,
     /// Joint-space mass matrix including armature (CRBA result, full symmetric).
     pub mass_matrix: DMatrix<f64>,
-    /// `M = Lᵀ D L` factor of the mass matrix (RBDA §6.5): strictly lower part holds `L`,
-    /// the diagonal holds `D`.
+    /// `M = Lᵀ D L` factor of the mass matrix (RBDA §6.5): the strictly lower part holds `L`
+    /// (zero off the dofs' ancestor chains), the diagonal holds `D`, the strictly upper part
+    /// is zero.
     pub mass_factor: DMatrix<f64>,
     pub(crate) inertia_aba: Vec<Mat6>,
     pub(crate) p_aba: Vec<Vec6>,
@@ -67,15 +84,18 @@ impl Data {
         Data {
             gravity: model.gravity,
             x_world_joint: vec![Se3::IDENTITY; nj],
+            x_parent_joint: vec![Se3::IDENTITY; nj],
             x_world_frame: vec![Se3::IDENTITY; model.frames.len()],
             v_world: vec![Motion::ZERO; nj],
             a_world: vec![Motion::ZERO; nj],
+            v: vec![Motion::ZERO; nj],
+            a: vec![Motion::ZERO; nj],
+            f: vec![Force::ZERO; nj],
             a_bias_world: vec![Motion::ZERO; nj],
             s_world: vec![Motion::ZERO; nv],
             c_world: vec![Motion::ZERO; nj],
             inertia_world: vec![SpatialInertia::ZERO; nj],
-            inertia_composite: vec![SpatialInertia::ZERO; nj],
-            f_world: vec![Force::ZERO; nj],
+            inertia_crb: vec![SpatialInertia::ZERO; nj],
             tau: DVector::zeros(nv),
             qdd: DVector::zeros(nv),
             mass_matrix: DMatrix::zeros(nv, nv),

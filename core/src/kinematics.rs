@@ -1,15 +1,18 @@
 //! Forward kinematics: placements, motion subspaces, velocities and velocity-product
-//! accelerations of every body, in world Plücker coordinates.
+//! accelerations of every body, in world Plücker coordinates; and the local placements
+//! `x_parent_joint` that the local-frame algorithms (RNEA, CRBA) need.
 //!
-//! Inputs ⇒ outputs: `q` ⇒ `x_world_joint`, `s_world`; `v` ⇒ `v_world`, `c_world`,
-//! `a_bias_world`; [`update_frames`] ⇒ `x_world_frame`; [`update_inertias`] ⇒ `inertia_world`.
+//! Inputs ⇒ outputs: `q` ⇒ `x_parent_joint`, `x_world_joint`, `s_world`; `v` ⇒ `v_world`,
+//! `c_world`, `a_bias_world`; [`update_frames`] ⇒ `x_world_frame`; [`update_inertias`] ⇒
+//! `inertia_world`.
 
 use crate::data::Data;
 use crate::error::{check_len, Result};
 use crate::model::{joint_transform, JointKind, Model};
 use crate::spatial::{quaternion_xyzw_to_matrix, Motion, Se3, Vec3};
 
-/// Placements and world motion subspaces of every joint for configuration `q`.
+/// Placements (in the parent and in the world) and world motion subspaces of every joint for
+/// configuration `q`.
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     check_len("q", model.nq, q.len())?;
     data.check(model)?;
@@ -49,14 +52,25 @@ pub fn update_inertias(model: &Model, data: &mut Data) {
     }
 }
 
-/// Position pass: `x_world_joint` and `s_world`.
+/// The free-flyer's placement in the world, `(R(quat), p)`.
+#[inline]
+pub(crate) fn base_placement(q: &[f64]) -> Se3 {
+    Se3::new(
+        quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]]),
+        Vec3::new(q[0], q[1], q[2]),
+    )
+}
+
+/// Position pass: `x_parent_joint`, `x_world_joint` and `s_world`.
 pub(crate) fn positions(model: &Model, data: &mut Data, q: &[f64]) {
     data.x_world_joint[0] = Se3::IDENTITY;
+    data.x_parent_joint[0] = Se3::IDENTITY;
     let first = model.first_joint_index();
     if model.is_floating() {
-        let r = quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]]);
-        let p = Vec3::new(q[0], q[1], q[2]);
-        data.x_world_joint[1] = Se3::new(r, p);
+        let x = base_placement(q);
+        let (r, p) = (x.rotation, x.translation);
+        data.x_world_joint[1] = x;
+        data.x_parent_joint[1] = x;
         // Columns of the base's local twist basis mapped to world coordinates.
         for k in 0..3 {
             let e: Vec3 = r.column(k).into();
@@ -66,13 +80,19 @@ pub(crate) fn positions(model: &Model, data: &mut Data, q: &[f64]) {
     }
     for i in first..model.njoints() {
         let j = &model.joints[i];
-        let x = data.x_world_joint[j.parent].compose(&joint_transform(j, q[j.idx_q]));
-        let axis = x.rotation * j.axis;
+        let local = joint_transform(j, q[j.idx_q]);
+        let x = data.x_world_joint[j.parent].compose_kind(j.rotation_kind, &local);
+        let axis = match j.axis_coordinate {
+            // x.rotation · (σ e_k) is column k of x.rotation, up to sign.
+            Some((k, sign)) => x.rotation.column(k) * sign,
+            None => x.rotation * j.axis,
+        };
         data.s_world[j.idx_v] = match j.kind {
             JointKind::Prismatic => Motion::new(axis, Vec3::zeros()),
             _ => Motion::new(x.translation.cross(&axis), axis),
         };
         data.x_world_joint[i] = x;
+        data.x_parent_joint[i] = local;
     }
 }
 

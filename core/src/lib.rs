@@ -17,7 +17,10 @@
 extern crate alloc;
 
 pub mod aba;
+pub mod actuator;
+pub mod backend;
 pub mod configuration;
+pub mod contact;
 pub mod crba;
 pub mod data;
 pub mod energy;
@@ -28,6 +31,7 @@ pub mod legs;
 pub mod math;
 pub mod model;
 pub mod rnea;
+pub mod scenes;
 pub mod spatial;
 #[cfg(feature = "urdf")]
 pub mod urdf;

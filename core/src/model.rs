@@ -8,7 +8,8 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::error::{CoreError, Result};
-use crate::spatial::{Inertia, Mat3, Se3, Vec3};
+pub use crate::spatial::RotationKind;
+use crate::spatial::{Inertia, Mat3, Se3, SpatialInertia, Vec3};
 
 /// Standard gravity, m/s².
 pub const STANDARD_GRAVITY: f64 = 9.81;
@@ -104,6 +105,11 @@ pub struct Joint {
     pub friction: f64,
     /// Reflected rotor inertia added to the mass-matrix diagonal, kg·m².
     pub armature: f64,
+    /// `Some((k, σ))` when `axis = σ e_k` exactly (σ = ±1), set at build: the local motion
+    /// subspace then has a single non-zero entry and the joint rotation touches two axes.
+    pub axis_coordinate: Option<(usize, f64)>,
+    /// Shape of `x_parent_joint(q).rotation`, set at build.
+    pub rotation_kind: RotationKind,
 }
 
 impl Joint {
@@ -120,6 +126,9 @@ pub struct Body {
     pub name: String,
     /// Inertia in the joint frame.
     pub inertia: Inertia,
+    /// The same inertia about the joint origin, `(m, m c, I_o)` (set at build): the constant
+    /// local inertia of the local-frame algorithms (Pinocchio's `model.inertias`).
+    pub inertia_joint: SpatialInertia,
 }
 
 /// What a frame marks.
@@ -212,6 +221,13 @@ pub struct Model {
     pub dof_parent: Vec<usize>,
     /// Joint of each dof.
     pub dof_joint: Vec<usize>,
+    /// Every dof's ancestor chain, nearest first, flattened: dof k's ancestors are
+    /// `dof_ancestors[dof_ancestor_start[k]..dof_ancestor_start[k + 1]]` (set at build). An
+    /// ancestor's own chain is the tail of its descendant's, which makes the tree-sparse
+    /// factorisation a set of contiguous row updates.
+    pub dof_ancestors: Vec<usize>,
+    /// Start of each dof's chain in [`Model::dof_ancestors`] (`nv + 1` entries).
+    pub dof_ancestor_start: Vec<usize>,
     /// Default gravity, m/s², world frame.
     pub gravity: Vec3,
     /// Non-fatal remarks made while building (e.g. a mesh collision that was skipped).
@@ -296,6 +312,26 @@ impl Model {
             ));
         }
         j.armature = armature;
+        Ok(())
+    }
+
+    /// Replaces the inertia of joint `joint`'s body (e.g. domain randomisation of the base's
+    /// mass and centre of mass), keeping the algorithms' cached forms in step. Use this rather
+    /// than writing `bodies[i].inertia`.
+    pub fn set_body_inertia(&mut self, joint: usize, inertia: Inertia) -> Result<()> {
+        let name = match self.bodies.get(joint) {
+            Some(b) if joint > 0 => b.name.clone(),
+            _ => {
+                return Err(CoreError::UnknownName {
+                    kind: "body",
+                    name: format!("#{joint}"),
+                })
+            }
+        };
+        validate_inertia(&format!("link \"{name}\""), &inertia)?;
+        let b = &mut self.bodies[joint];
+        b.inertia = inertia;
+        b.inertia_joint = inertia.to_spatial();
         Ok(())
     }
 
@@ -407,6 +443,8 @@ impl ModelBuilder {
             damping: 0.0,
             friction: 0.0,
             armature: 0.0,
+            axis_coordinate: None,
+            rotation_kind: RotationKind::Identity,
         };
         let mut model = Model {
             name: name.to_string(),
@@ -414,6 +452,7 @@ impl ModelBuilder {
             bodies: vec![Body {
                 name: "universe".to_string(),
                 inertia: Inertia::ZERO,
+                inertia_joint: SpatialInertia::ZERO,
             }],
             frames: Vec::new(),
             geometries: Vec::new(),
@@ -421,6 +460,8 @@ impl ModelBuilder {
             nv: 0,
             dof_parent: Vec::new(),
             dof_joint: Vec::new(),
+            dof_ancestors: Vec::new(),
+            dof_ancestor_start: Vec::new(),
             gravity: Vec3::new(0.0, 0.0, -STANDARD_GRAVITY),
             warnings: Vec::new(),
         };
@@ -439,10 +480,13 @@ impl ModelBuilder {
                     damping: 0.0,
                     friction: 0.0,
                     armature: 0.0,
+                    axis_coordinate: None,
+                    rotation_kind: RotationKind::General,
                 });
                 model.bodies.push(Body {
                     name: root_link.to_string(),
                     inertia: root_inertia,
+                    inertia_joint: SpatialInertia::ZERO,
                 });
                 1
             }
@@ -539,10 +583,13 @@ impl ModelBuilder {
             damping: 0.0,
             friction: 0.0,
             armature: 0.0,
+            axis_coordinate: None,
+            rotation_kind: RotationKind::General,
         });
         self.model.bodies.push(Body {
             name: link.to_string(),
             inertia,
+            inertia_joint: SpatialInertia::ZERO,
         });
         let id = self.model.joints.len() - 1;
         self.model.frames.push(Frame {
@@ -673,6 +720,23 @@ impl ModelBuilder {
         }
         m.nq = nq;
         m.nv = nv;
+        m.dof_ancestors.clear();
+        m.dof_ancestor_start.clear();
+        for k in 0..nv {
+            m.dof_ancestor_start.push(m.dof_ancestors.len());
+            let mut i = m.dof_parent[k];
+            while i != NO_DOF {
+                m.dof_ancestors.push(i);
+                i = m.dof_parent[i];
+            }
+        }
+        m.dof_ancestor_start.push(m.dof_ancestors.len());
+        for b in m.bodies.iter_mut() {
+            b.inertia_joint = b.inertia.to_spatial();
+        }
+        for j in m.joints.iter_mut() {
+            classify_joint(j);
+        }
         // A 1-dof joint whose subtree has no mass gives a singular mass matrix.
         let mut subtree_mass: Vec<f64> = m.bodies.iter().map(|b| b.inertia.mass).collect();
         for i in (1..m.joints.len()).rev() {
@@ -691,14 +755,55 @@ impl ModelBuilder {
     }
 }
 
-/// `x_parent_joint(q)` of a 1-dof joint: its placement followed by the joint motion.
+/// Sets `axis_coordinate` and `rotation_kind` from the axis, kind and placement.
+fn classify_joint(j: &mut Joint) {
+    let a = j.axis;
+    j.axis_coordinate = (0..3).find_map(|k| {
+        let (u, w) = (a[(k + 1) % 3], a[(k + 2) % 3]);
+        // Exact: a URDF axis "0 1 0" normalises to exactly e_y; anything else is general.
+        (u == 0.0 && w == 0.0 && a[k].abs() == 1.0).then_some((k, a[k]))
+    });
+    let unrotated = j.placement.rotation == Mat3::identity();
+    j.rotation_kind = match j.kind {
+        JointKind::Universe => RotationKind::Identity,
+        JointKind::FreeFlyer => RotationKind::General,
+        JointKind::Prismatic if unrotated => RotationKind::Identity,
+        JointKind::Revolute | JointKind::Continuous if unrotated => match j.axis_coordinate {
+            Some((k, _)) => RotationKind::Axis(k),
+            None => RotationKind::General,
+        },
+        _ => RotationKind::General,
+    };
+}
+
+/// Rotation by angle θ (given as sin θ, cos θ) about coordinate axis `k`.
 #[inline]
+pub fn coordinate_rotation(k: usize, s: f64, c: f64) -> Mat3 {
+    match k {
+        0 => Mat3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+        1 => Mat3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        _ => Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+    }
+}
+
+/// `x_parent_joint(q)` of a 1-dof joint: its placement followed by the joint motion.
+/// Always inlined: returned through memory, the placement costs a store-to-load stall on
+/// the callers' critical path.
+#[inline(always)]
 pub fn joint_transform(joint: &Joint, qi: f64) -> Se3 {
     match joint.kind {
         JointKind::Revolute | JointKind::Continuous => {
             let (s, c) = crate::math::sin_cos(qi);
-            let r = crate::spatial::axis_angle_matrix(&joint.axis, s, c);
-            Se3::new(joint.placement.rotation * r, joint.placement.translation)
+            let r = match joint.axis_coordinate {
+                // Rotation about −e_k by θ is rotation about e_k by −θ.
+                Some((k, sign)) => coordinate_rotation(k, sign * s, c),
+                None => crate::spatial::axis_angle_matrix(&joint.axis, s, c),
+            };
+            let rotation = match joint.rotation_kind {
+                RotationKind::Axis(_) => r,
+                _ => joint.placement.rotation * r,
+            };
+            Se3::new(rotation, joint.placement.translation)
         }
         JointKind::Prismatic => Se3::new(
             joint.placement.rotation,

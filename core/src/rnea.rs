@@ -1,15 +1,22 @@
-//! Recursive Newton–Euler inverse dynamics (RBDA Table 5.1) in world coordinates: the
-//! backward pass is a plain sum because every force is already about the world origin.
+//! Recursive Newton–Euler inverse dynamics (RBDA Table 5.1) in local joint frames, as
+//! Pinocchio does: each body's velocity, acceleration and force live in its own joint frame,
+//! where its inertia is a model constant (no per-call world inertia, ~100 flops a body) and
+//! the motion subspace of a joint about `±e_k` has one non-zero entry. The forward pass maps
+//! the parent's motion through `x_parent_joint⁻¹`, the backward pass the child's force
+//! through `x_parent_joint`; both use the joints' known rotation shapes.
 //!
 //! Inputs ⇒ outputs: `q, v, a, f_ext, gravity` ⇒ `tau = M(q) a + C(q, v) v + g(q) − Σ Jᵀ f_ext`
-//! (with `M` including armature), also `a_world`, `f_world`.
+//! (with `M` including armature), also `v`, `a`, `f` (local) and the position kinematics
+//! (`x_parent_joint`, `x_world_joint`, `s_world`, which callers such as the native stepper
+//! read after it). The velocity-level world fields (`v_world`, …) are not updated: run
+//! [`crate::kinematics::forward_kinematics_velocity`] for them.
 
 use nalgebra::DVector;
 
 use crate::data::Data;
 use crate::error::{check_len, Result};
-use crate::kinematics::{positions, update_inertias, velocities};
-use crate::model::Model;
+use crate::kinematics::positions;
+use crate::model::{Joint, JointKind, Model};
 use crate::spatial::{Force, Motion, Vec3};
 
 /// Joint torques that produce acceleration `a` at state `(q, v)`.
@@ -38,6 +45,55 @@ pub fn nonlinear_effects<'d>(
     rnea_impl(model, data, q, v, None, None)
 }
 
+/// `a × (w e_K)`: the cross product with a scaled coordinate axis (two products).
+#[inline(always)]
+fn cross_axis<const K: usize>(a: &Vec3, w: f64) -> Vec3 {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let mut out = Vec3::zeros();
+    out[i] = a[j] * w;
+    out[j] = -a[i] * w;
+    out
+}
+
+/// `m × (S q̇)` for a revolute joint with `S = (0, e_k)` and `w = σ q̇`.
+#[inline(always)]
+fn bias_axis(k: usize, m: &Motion, w: f64) -> Motion {
+    // Direct calls, not a function pointer: each arm inlines.
+    match k {
+        0 => Motion::new(
+            cross_axis::<0>(&m.linear, w),
+            cross_axis::<0>(&m.angular, w),
+        ),
+        1 => Motion::new(
+            cross_axis::<1>(&m.linear, w),
+            cross_axis::<1>(&m.angular, w),
+        ),
+        _ => Motion::new(
+            cross_axis::<2>(&m.linear, w),
+            cross_axis::<2>(&m.angular, w),
+        ),
+    }
+}
+
+/// The local motion subspace column of a 1-dof joint.
+#[inline]
+pub(crate) fn local_subspace(j: &Joint) -> Motion {
+    match j.kind {
+        JointKind::Prismatic => Motion::new(j.axis, Vec3::zeros()),
+        _ => Motion::new(Vec3::zeros(), j.axis),
+    }
+}
+
+/// `Sᵀ f` of a 1-dof joint.
+#[inline(always)]
+pub(crate) fn subspace_dot(j: &Joint, f: &Force) -> f64 {
+    match (j.kind, j.axis_coordinate) {
+        (JointKind::Revolute | JointKind::Continuous, Some((k, sign))) => sign * f.angular[k],
+        (JointKind::Prismatic, Some((k, sign))) => sign * f.linear[k],
+        _ => local_subspace(j).dot(f),
+    }
+}
+
 /// `a = None` means zero acceleration (no buffer needed).
 fn rnea_impl<'d>(
     model: &Model,
@@ -54,38 +110,76 @@ fn rnea_impl<'d>(
     }
     data.check(model)?;
     positions(model, data, q);
-    velocities(model, data, v);
-    update_inertias(model, data);
+    let nj = model.njoints();
     // Gravity enters as a fictitious upward acceleration of the world (RBDA §5.3).
-    data.a_world[0] = Motion::new(-data.gravity, Vec3::zeros());
-    for i in 1..model.njoints() {
-        let j = &model.joints[i];
-        let (_, nv) = j.dims();
-        let mut ai = data.a_world[j.parent] + data.c_world[i];
+    data.v[0] = Motion::ZERO;
+    data.a[0] = Motion::new(-data.gravity, Vec3::zeros());
+    let first = model.first_joint_index();
+    if model.is_floating() {
+        // The base's local twist basis is the identity (v is in the base frame) and moves
+        // with the base, so its bias v × (S v) = v × v vanishes.
+        let x = data.x_parent_joint[1];
+        let vi = Motion::new(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5]));
+        let mut ai = Motion::new(x.rotation.tr_mul(&data.a[0].linear), Vec3::zeros());
         if let Some(a) = a {
-            for k in j.idx_v..j.idx_v + nv {
-                ai += data.s_world[k] * a[k];
+            ai += Motion::new(Vec3::new(a[0], a[1], a[2]), Vec3::new(a[3], a[4], a[5]));
+        }
+        let inertia = &model.bodies[1].inertia_joint;
+        let mut f = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        if let Some(fe) = f_ext {
+            f -= x.act_inv_force(&fe[1]);
+        }
+        data.v[1] = vi;
+        data.a[1] = ai;
+        data.f[1] = f;
+    }
+    for i in first..nj {
+        let j = &model.joints[i];
+        let kind = j.rotation_kind;
+        let k = j.idx_v;
+        let x = data.x_parent_joint[i];
+        let mut vi = x.act_inv_motion_kind(kind, &data.v[j.parent]);
+        let mut ai = x.act_inv_motion_kind(kind, &data.a[j.parent]);
+        let qdd = a.map_or(0.0, |a| a[k]);
+        match (j.kind, j.axis_coordinate) {
+            (JointKind::Revolute | JointKind::Continuous, Some((axis, sign))) => {
+                let w = sign * v[k];
+                vi.angular[axis] += w;
+                ai += bias_axis(axis, &vi, w);
+                ai.angular[axis] += sign * qdd;
+            }
+            _ => {
+                let s = local_subspace(j);
+                let sq = s * v[k];
+                vi += sq;
+                ai += vi.cross(&sq) + s * qdd;
             }
         }
-        let inertia = &data.inertia_world[i];
-        let vi = &data.v_world[i];
-        let mut f = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(vi));
+        let inertia = &model.bodies[i].inertia_joint;
+        let mut f = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
         if let Some(fe) = f_ext {
-            f -= fe[i];
+            f -= data.x_world_joint[i].act_inv_force(&fe[i]);
         }
-        data.a_world[i] = ai;
-        data.f_world[i] = f;
+        data.v[i] = vi;
+        data.a[i] = ai;
+        data.f[i] = f;
     }
-    for i in (1..model.njoints()).rev() {
+    for i in (first..nj).rev() {
         let j = &model.joints[i];
-        let (_, nv) = j.dims();
-        let f = data.f_world[i];
-        for k in j.idx_v..j.idx_v + nv {
-            let armature = a.map_or(0.0, |a| j.armature * a[k]);
-            data.tau[k] = data.s_world[k].dot(&f) + armature;
-        }
+        let f = data.f[i];
+        let armature = a.map_or(0.0, |a| j.armature * a[j.idx_v]);
+        data.tau[j.idx_v] = subspace_dot(j, &f) + armature;
         if j.parent != 0 {
-            data.f_world[j.parent] += f;
+            let fp = data.x_parent_joint[i].act_force_kind(j.rotation_kind, &f);
+            data.f[j.parent] += fp;
+        }
+    }
+    if model.is_floating() {
+        // S of the free-flyer is the identity in the base frame: τ_base = f_base.
+        let f = &data.f[1];
+        for r in 0..3 {
+            data.tau[r] = f.linear[r];
+            data.tau[r + 3] = f.angular[r];
         }
     }
     Ok(&data.tau)

@@ -344,23 +344,25 @@ pub fn rpy_to_matrix(rpy: [f64; 3]) -> Mat3 {
     )
 }
 
-/// Rotation matrix of a quaternion stored `(x, y, z, w)`; the quaternion is normalised first.
+/// Rotation matrix of a quaternion stored `(x, y, z, w)`; the quaternion need not be unit:
+/// the result is the rotation of `q / |q|`.
 pub fn quaternion_xyzw_to_matrix(q: [f64; 4]) -> Mat3 {
-    let n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    let (x, y, z, w) = (q[0] / n, q[1] / n, q[2] / n, q[3] / n);
-    let (xx, yy, zz) = (x * x, y * y, z * z);
-    let (xy, xz, yz) = (x * y, x * z, y * z);
-    let (wx, wy, wz) = (w * x, w * y, w * z);
+    let (x, y, z, w) = (q[0], q[1], q[2], q[3]);
+    // R(q/|q|) = E + (2/|q|²) (…): one division instead of a square root and four.
+    let s = 2.0 / (x * x + y * y + z * z + w * w);
+    let (xx, yy, zz) = (x * x * s, y * y * s, z * z * s);
+    let (xy, xz, yz) = (x * y * s, x * z * s, y * z * s);
+    let (wx, wy, wz) = (w * x * s, w * y * s, w * z * s);
     Mat3::new(
-        1.0 - 2.0 * (yy + zz),
-        2.0 * (xy - wz),
-        2.0 * (xz + wy),
-        2.0 * (xy + wz),
-        1.0 - 2.0 * (xx + zz),
-        2.0 * (yz - wx),
-        2.0 * (xz - wy),
-        2.0 * (yz + wx),
-        1.0 - 2.0 * (xx + yy),
+        1.0 - (yy + zz),
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - (xx + zz),
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - (xx + yy),
     )
 }
 
@@ -603,6 +605,194 @@ impl Add for SpatialInertia {
     }
 }
 
+/// The shape of a rotation matrix, known ahead of time: lets placements skip the zeros of a
+/// rotation about a coordinate axis. Joints classify theirs at `ModelBuilder::build`
+/// (every joint of the project's robots is `Axis`: hips about x, thighs and calves about y,
+/// placements without rotation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RotationKind {
+    /// Always the identity: the root, prismatic joints placed without rotation.
+    Identity,
+    /// A rotation about coordinate axis `k` (0 = x, 1 = y, 2 = z): row and column `k` are
+    /// `e_k`. Revolute joints whose axis is `±e_k` and whose placement has no rotation.
+    Axis(usize),
+    /// Anything else (rotated placements, oblique axes, the free-flyer).
+    General,
+}
+
+/// `R v` for `R` a rotation about coordinate axis `K` (4 products instead of 9).
+#[inline(always)]
+fn rot_axis<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let (c, s) = (r[(i, i)], r[(j, i)]);
+    let mut out = *v;
+    out[i] = c * v[i] - s * v[j];
+    out[j] = s * v[i] + c * v[j];
+    out
+}
+
+/// `Rᵀ v` for `R` a rotation about coordinate axis `K`.
+#[inline(always)]
+fn rot_axis_tr<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let (c, s) = (r[(i, i)], r[(j, i)]);
+    let mut out = *v;
+    out[i] = c * v[i] + s * v[j];
+    out[j] = c * v[j] - s * v[i];
+    out
+}
+
+/// `R v` for a rotation of known shape.
+#[inline(always)]
+pub fn rotate(kind: RotationKind, r: &Mat3, v: &Vec3) -> Vec3 {
+    match kind {
+        RotationKind::Identity => *v,
+        RotationKind::Axis(0) => rot_axis::<0>(r, v),
+        RotationKind::Axis(1) => rot_axis::<1>(r, v),
+        RotationKind::Axis(_) => rot_axis::<2>(r, v),
+        RotationKind::General => r * v,
+    }
+}
+
+/// `Rᵀ v` for a rotation of known shape.
+#[inline(always)]
+pub fn rotate_inv(kind: RotationKind, r: &Mat3, v: &Vec3) -> Vec3 {
+    match kind {
+        RotationKind::Identity => *v,
+        RotationKind::Axis(0) => rot_axis_tr::<0>(r, v),
+        RotationKind::Axis(1) => rot_axis_tr::<1>(r, v),
+        RotationKind::Axis(_) => rot_axis_tr::<2>(r, v),
+        RotationKind::General => r.tr_mul(v),
+    }
+}
+
+/// `A R` for `R` a rotation about coordinate axis `K`: column K of A stays, the other two
+/// mix (12 products instead of 27).
+#[inline(always)]
+fn mul_rot_axis<const K: usize>(a: &Mat3, r: &Mat3) -> Mat3 {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let (c, s) = (r[(i, i)], r[(j, i)]);
+    let (ai, aj) = (a.column(i).into_owned(), a.column(j).into_owned());
+    let mut out = *a;
+    out.set_column(i, &(ai * c + aj * s));
+    out.set_column(j, &(aj * c - ai * s));
+    out
+}
+
+/// `R A Rᵀ` for symmetric `A` and `R` a rotation about coordinate axis `K`.
+#[inline(always)]
+fn congruence_axis<const K: usize>(r: &Mat3, a: &Mat3) -> Mat3 {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let (c, s) = (r[(i, i)], r[(j, i)]);
+    let mut out = *a;
+    // Entries coupling K with the rotated plane rotate like a vector.
+    let (aki, akj) = (a[(K, i)], a[(K, j)]);
+    let bki = c * aki - s * akj;
+    let bkj = s * aki + c * akj;
+    out[(K, i)] = bki;
+    out[(i, K)] = bki;
+    out[(K, j)] = bkj;
+    out[(j, K)] = bkj;
+    // The 2×2 block in the plane: [c −s; s c] B [c s; −s c].
+    let (aii, aij, ajj) = (a[(i, i)], a[(i, j)], a[(j, j)]);
+    let (cc, ss, cs) = (c * c, s * s, c * s);
+    let bii = cc * aii - 2.0 * cs * aij + ss * ajj;
+    let bjj = ss * aii + 2.0 * cs * aij + cc * ajj;
+    let bij = cs * (aii - ajj) + (cc - ss) * aij;
+    out[(i, i)] = bii;
+    out[(j, j)] = bjj;
+    out[(i, j)] = bij;
+    out[(j, i)] = bij;
+    out
+}
+
+impl Se3 {
+    /// [`Se3::compose`] when `other.rotation` has shape `kind`.
+    #[inline(always)]
+    pub fn compose_kind(&self, kind: RotationKind, other: &Se3) -> Se3 {
+        let rotation = match kind {
+            RotationKind::Identity => self.rotation,
+            RotationKind::Axis(0) => mul_rot_axis::<0>(&self.rotation, &other.rotation),
+            RotationKind::Axis(1) => mul_rot_axis::<1>(&self.rotation, &other.rotation),
+            RotationKind::Axis(_) => mul_rot_axis::<2>(&self.rotation, &other.rotation),
+            RotationKind::General => self.rotation * other.rotation,
+        };
+        Se3 {
+            rotation,
+            translation: self.rotation * other.translation + self.translation,
+        }
+    }
+
+    /// [`Se3::act_inv_motion`] when the rotation has shape `kind`.
+    #[inline(always)]
+    pub fn act_inv_motion_kind(&self, kind: RotationKind, m: &Motion) -> Motion {
+        Motion {
+            linear: rotate_inv(
+                kind,
+                &self.rotation,
+                &(m.linear - self.translation.cross(&m.angular)),
+            ),
+            angular: rotate_inv(kind, &self.rotation, &m.angular),
+        }
+    }
+
+    /// [`Se3::act_force`] when the rotation has shape `kind`.
+    #[inline(always)]
+    pub fn act_force_kind(&self, kind: RotationKind, f: &Force) -> Force {
+        let linear = rotate(kind, &self.rotation, &f.linear);
+        Force {
+            angular: rotate(kind, &self.rotation, &f.angular) + self.translation.cross(&linear),
+            linear,
+        }
+    }
+}
+
+impl SpatialInertia {
+    /// The same mass distribution expressed in frame a, given `x_a_b` with a rotation of
+    /// shape `kind` (this inertia is in frame b): `X*ᵀ`-congruence in closed form,
+    /// `h' = R h + m t`, `I' = R I Rᵀ + 2 (t·u) E − (t uᵀ + u tᵀ)` with `u = R h + m t / 2`
+    /// (parallel-axis theorem written without dividing by the mass).
+    #[inline(always)]
+    pub fn transformed_kind(&self, kind: RotationKind, x: &Se3) -> SpatialInertia {
+        let rot = match kind {
+            RotationKind::Identity => self.inertia_origin,
+            RotationKind::Axis(0) => congruence_axis::<0>(&x.rotation, &self.inertia_origin),
+            RotationKind::Axis(1) => congruence_axis::<1>(&x.rotation, &self.inertia_origin),
+            RotationKind::Axis(_) => congruence_axis::<2>(&x.rotation, &self.inertia_origin),
+            RotationKind::General => x.rotation * self.inertia_origin * x.rotation.transpose(),
+        };
+        let t = &x.translation;
+        let r = rotate(kind, &x.rotation, &self.h);
+        let u = r + t * (0.5 * self.mass);
+        let tu2 = 2.0 * t.dot(&u);
+        let mut inertia_origin = rot;
+        for a in 0..3 {
+            inertia_origin[(a, a)] += tu2 - 2.0 * t[a] * u[a];
+        }
+        let (o01, o02, o12) = (
+            t[0] * u[1] + u[0] * t[1],
+            t[0] * u[2] + u[0] * t[2],
+            t[1] * u[2] + u[1] * t[2],
+        );
+        inertia_origin[(0, 1)] -= o01;
+        inertia_origin[(1, 0)] -= o01;
+        inertia_origin[(0, 2)] -= o02;
+        inertia_origin[(2, 0)] -= o02;
+        inertia_origin[(1, 2)] -= o12;
+        inertia_origin[(2, 1)] -= o12;
+        SpatialInertia {
+            mass: self.mass,
+            h: r + t * self.mass,
+            inertia_origin,
+        }
+    }
+
+    /// [`SpatialInertia::transformed_kind`] for an arbitrary rotation.
+    pub fn transformed(&self, x: &Se3) -> SpatialInertia {
+        self.transformed_kind(RotationKind::General, x)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -649,5 +839,66 @@ mod tests {
         let a = i.to_matrix() * t.to_vector();
         assert!((a - i.mul_motion(&t).to_vector()).norm() < 1e-13);
         assert!((i.to_matrix() - i.to_matrix().transpose()).norm() < 1e-15);
+    }
+}
+
+#[cfg(test)]
+mod kind_tests {
+    use super::*;
+
+    fn inertia() -> SpatialInertia {
+        Inertia::new(
+            2.5,
+            Vec3::new(0.1, -0.2, 0.05),
+            Mat3::new(0.3, 0.01, 0.0, 0.01, 0.2, 0.02, 0.0, 0.02, 0.25),
+        )
+        .to_spatial()
+    }
+
+    fn placements() -> Vec<(RotationKind, Se3)> {
+        let t = Vec3::new(0.1, 2.0, -0.7);
+        let (s, c) = sin_cos(0.83);
+        let mut out = vec![
+            (RotationKind::Identity, Se3::from_translation(t)),
+            (
+                RotationKind::General,
+                Se3::new(exp3(&Vec3::new(0.4, -0.3, 1.2)), t),
+            ),
+        ];
+        for k in 0..3 {
+            let mut axis = Vec3::zeros();
+            axis[k] = 1.0;
+            out.push((
+                RotationKind::Axis(k),
+                Se3::new(axis_angle_matrix(&axis, s, c), t),
+            ));
+        }
+        out
+    }
+
+    #[test]
+    fn specialised_placements_match_general_ones() {
+        let a = Se3::new(exp3(&Vec3::new(-0.2, 0.9, 0.3)), Vec3::new(0.3, -0.4, 0.5));
+        let m = Motion::new(Vec3::new(0.3, -0.2, 0.5), Vec3::new(0.7, -1.1, 0.4));
+        let f = Force::new(Vec3::new(1.0, -2.0, 0.5), Vec3::new(0.3, 0.1, -0.9));
+        let y = inertia();
+        for (kind, x) in placements() {
+            let e = (a.compose_kind(kind, &x).to_motion_matrix()
+                - a.compose(&x).to_motion_matrix())
+            .norm();
+            assert!(e < 1e-14, "{kind:?}: compose {e:e}");
+            let e = (x.act_inv_motion_kind(kind, &m).to_vector()
+                - x.act_inv_motion(&m).to_vector())
+            .norm();
+            assert!(e < 1e-14, "{kind:?}: act_inv_motion {e:e}");
+            let e = (x.act_force_kind(kind, &f).to_vector() - x.act_force(&f).to_vector()).norm();
+            assert!(e < 1e-14, "{kind:?}: act_force {e:e}");
+            // I_a = X⁻ᵀ I_b X⁻¹ with X the motion transform b → a.
+            let xm = x.to_motion_matrix();
+            let xinv = xm.try_inverse().unwrap();
+            let want = xinv.transpose() * y.to_matrix() * xinv;
+            let e = (y.transformed_kind(kind, &x).to_matrix() - want).norm();
+            assert!(e < 1e-13, "{kind:?}: inertia {e:e}");
+        }
     }
 }

@@ -1,7 +1,9 @@
 //! The `cojump` command-line tool's subcommands. Each returns a typed error that `main`
 //! prints as one line.
 
+pub mod bench;
 pub mod dynamics;
+pub mod sim;
 
 use std::fmt;
 

@@ -105,7 +105,8 @@ class Mapping:
 
 
 def crba_sym(model, data, q):
-    """Pinocchio fills only the upper triangle of data.M; mirror it."""
+    """C++ crba fills only the upper triangle of data.M. The 4.1 Python binding already
+    mirrors it (checked), so this is a guard against bindings that don't."""
     m = pin.crba(model, data, q).copy()
     return np.triu(m) + np.triu(m, 1).T
 
