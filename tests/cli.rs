@@ -170,3 +170,55 @@ fn bad_inputs_fail_with_one_line() {
         "unknown field",
     );
 }
+
+#[test]
+fn sim_writes_a_trajectory_of_the_example_scene() {
+    let out = std::env::temp_dir().join(format!("cojump-traj-{}.json", std::process::id()));
+    let out_s = out.display().to_string();
+    let (code, _, err) = cojump(&["sim", "--scene", "configs/scene-stack.toml", "--seconds", "0.5", "--out", &out_s]);
+    assert_eq!(code, 0, "{err}");
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(doc["backend"], "native");
+    let times = doc["time"].as_array().unwrap();
+    assert_eq!(times.len(), 26, "0.5 s at 50 Hz plus the start");
+    let robots = doc["robots"].as_array().unwrap();
+    assert_eq!(robots.len(), 2);
+    let jumper = &robots[1];
+    assert_eq!(jumper["name"], "jumper");
+    let last = jumper["samples"].as_array().unwrap().last().unwrap();
+    assert_eq!(last["joints"].as_array().unwrap().len(), 12);
+    // The jumper stands on the board: its feet carry (about) its weight after 0.5 s.
+    let fz: f64 = (0..4).map(|k| last["contact"]["feet"][k][2].as_f64().unwrap()).sum();
+    assert!(fz > 50.0, "jumper feet carry {fz} N");
+    assert!(!std::fs::read_dir(out.parent().unwrap()).unwrap().any(|e| {
+        e.unwrap().file_name().to_string_lossy().starts_with(".cojump-traj")
+    }), "no temporary file left behind");
+}
+
+#[test]
+fn bad_scenes_fail_with_one_line() {
+    let out = std::env::temp_dir().join("cojump-never-written.json").display().to_string();
+    let unknown = tmp("unknown.toml", "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nwheels = 4\n");
+    assert_one_line_error(&["sim", "--scene", &unknown, "--out", &out], "unknown field `wheels`");
+    let missing = tmp("missing.toml", "[[robot]]\nname = \"a\"\nurdf = \"nope.urdf\"\n");
+    assert_one_line_error(&["sim", "--scene", &missing, "--out", &out], "nope.urdf");
+    let stand = tmp("stand.toml", "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nstand_on = \"b\"\n");
+    assert_one_line_error(&["sim", "--scene", &stand, "--out", &out], "stand_on: no earlier robot \"b\"");
+    let dt = tmp("dt.toml", "dt = -1.0\n[[robot]]\nname = \"a\"\nurdf = \"go1\"\n");
+    assert_one_line_error(&["sim", "--scene", &dt, "--out", &out], "dt: must be in");
+    assert!(!std::path::Path::new(&out).exists());
+    assert_one_line_error(&["bench", "--backend", "warp"], "--backend warp");
+}
+
+#[test]
+fn bench_reports_every_standard_scene() {
+    let (code, out, err) = cojump(&["bench", "--json", "--substeps", "20", "--repetitions", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let doc: Value = serde_json::from_str(&out).unwrap();
+    let scenes = doc["scenes"].as_array().unwrap();
+    assert_eq!(scenes.len(), 3);
+    for s in scenes {
+        assert!(s["us_per_substep"].as_f64().unwrap() > 0.0);
+        assert!(s["contacts_max"].as_u64().unwrap() >= 4, "{s}");
+    }
+}

@@ -147,13 +147,11 @@ pub struct Prepared {
 pub fn prepare(path: &Path) -> Result<Prepared, CliError> {
     let text = std::fs::read_to_string(path).map_err(|e| err(path, e))?;
     let file: SceneFile = toml::from_str(&text).map_err(|e| {
-        err(
-            path,
-            format!(
-                "malformed scene: {}",
-                e.to_string().lines().next().unwrap_or("")
-            ),
-        )
+        let line = e
+            .span()
+            .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
+            .unwrap_or(0);
+        err(path, format!("line {line}: malformed scene: {}", e.message().trim()))
     })?;
     if !(file.dt.is_finite() && file.dt > 0.0 && file.dt <= 0.05) {
         return Err(err(
