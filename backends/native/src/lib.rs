@@ -327,3 +327,16 @@ impl NativeBackend {
         Ok(&self.robot(r)?.model)
     }
 }
+
+impl NativeBackend {
+    /// The contact problem of the last step (empty before the first): for recording
+    /// problems, comparing solvers, and debugging.
+    pub fn last_contact_problem(&self) -> cojump_core::contact::solver::ContactProblem<'_> {
+        self.work.problem()
+    }
+
+    /// The impulses the solver returned for the last step, in row order.
+    pub fn last_impulses(&self) -> &[f64] {
+        self.work.impulses()
+    }
+}

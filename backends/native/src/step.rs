@@ -421,3 +421,18 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         solver_residual: stats.residual,
     })
 }
+
+impl Workspace {
+    pub(crate) fn problem(&self) -> ContactProblem<'_> {
+        ContactProblem {
+            a: &self.a,
+            r: &self.r,
+            b: &self.b,
+            rows: &self.rows,
+        }
+    }
+
+    pub(crate) fn impulses(&self) -> &[f64] {
+        &self.lambda
+    }
+}
