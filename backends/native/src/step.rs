@@ -270,7 +270,9 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         }
     }
 
-    // Delassus A = J M⁻¹ Jᵀ, robot by robot (rows of different robots do not couple).
+    // Delassus A = J M⁻¹ Jᵀ = Wᵀ W with W = D^{-1/2} L⁻ᵀ Jᵀ from the factor M = Lᵀ D L
+    // (MuJoCo's "solveM2"): half a solve per row, and L⁻ᵀ of a sparse row only touches its
+    // dofs' ancestors. `y` holds W; rows of different robots do not couple.
     for k in 0..m_rows {
         let (ra, rb) = ws.row_robots[k];
         for ri in [ra, rb] {
@@ -279,12 +281,13 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
             }
             let r = &w.robots[ri];
             let nv = r.model.nv;
+            let x = &mut ws.tmp[..nv];
             for d in 0..nv {
-                ws.tmp[d] = ws.jt[(r.offset + d, k)];
+                x[d] = ws.jt[(r.offset + d, k)];
             }
-            solve_mass_matrix(&r.model, &r.data, &mut ws.tmp[..nv])?;
+            half_solve(&r.model, &r.data, x);
             for d in 0..nv {
-                ws.y[(r.offset + d, k)] = ws.tmp[d];
+                ws.y[(r.offset + d, k)] = x[d];
             }
         }
     }
@@ -301,8 +304,9 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
                     continue;
                 }
                 let r = &w.robots[ri];
+                let (ci, cj) = (ws.y.column(i), ws.y.column(j));
                 for d in r.offset..r.offset + r.model.nv {
-                    s += ws.jt[(d, i)] * ws.y[(d, j)];
+                    s += ci[d] * cj[d];
                 }
             }
             ws.a[(i, j)] = s;
@@ -349,15 +353,21 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
     let mut failed = None;
     for (ri, r) in w.robots.iter_mut().enumerate() {
         let nv = r.model.nv;
-        for d in 0..nv {
-            let mut vd = ws.v_free[r.offset + d];
-            for k in 0..m_rows {
-                let (a, b) = ws.row_robots[k];
-                if a == ri || b == ri {
-                    vd += ws.y[(r.offset + d, k)] * ws.lambda[k];
+        // v⁺ = v_free + M⁻¹ Jᵀ λ: one full solve of the generalised impulse.
+        let x = &mut ws.tmp[..nv];
+        x.fill(0.0);
+        for k in 0..m_rows {
+            let (a, b) = ws.row_robots[k];
+            if (a == ri || b == ri) && ws.lambda[k] != 0.0 {
+                let col = ws.jt.column(k);
+                for d in 0..nv {
+                    x[d] += col[r.offset + d] * ws.lambda[k];
                 }
             }
-            r.v[d] = vd;
+        }
+        solve_mass_matrix(&r.model, &r.data, x)?;
+        for d in 0..nv {
+            r.v[d] = ws.v_free[r.offset + d] + x[d];
         }
         let q0 = &ws.q_backup[ri];
         integrate(&r.model, q0, &r.v, dt, &mut r.q)?;
@@ -434,5 +444,25 @@ impl Workspace {
 
     pub(crate) fn impulses(&self) -> &[f64] {
         &self.lambda
+    }
+}
+
+/// `x ← D^{-1/2} L⁻ᵀ x` for the factor `M = Lᵀ D L` in `data.mass_factor` (strictly lower
+/// part `L`, diagonal `D`), so that `xᵀx = bᵀ M⁻¹ b` for the input `b`.
+fn half_solve(model: &cojump_core::Model, data: &cojump_core::Data, x: &mut [f64]) {
+    let h = &data.mass_factor;
+    for k in (0..model.nv).rev() {
+        let xk = x[k];
+        if xk == 0.0 {
+            continue;
+        }
+        let mut i = model.dof_parent[k];
+        while i != cojump_core::model::NO_DOF {
+            x[i] -= h[(k, i)] * xk;
+            i = model.dof_parent[i];
+        }
+    }
+    for k in 0..model.nv {
+        x[k] /= h[(k, k)].sqrt();
     }
 }
