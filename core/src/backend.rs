@@ -13,6 +13,10 @@ use crate::error::CoreError;
 use crate::model::Model;
 use crate::spatial::{Force, Se3, Vec3};
 
+/// The physics substep of the paper's setup (legged_gym's sim dt): 5 ms, 4 substeps per
+/// 50 Hz policy step.
+pub const DEFAULT_DT: f64 = 0.005;
+
 /// What a backend call can refuse.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BackendError {

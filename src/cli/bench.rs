@@ -14,7 +14,7 @@ use super::CliError;
 use crate::robots;
 
 /// Substep of every scene, s.
-pub const DT: f64 = 0.005;
+pub const DT: f64 = cojump_core::backend::DEFAULT_DT;
 
 /// Builds a backend for a scene.
 pub type BackendFactory = Box<dyn Fn(&Scene) -> Result<Box<dyn PhysicsBackend>, CliError>>;

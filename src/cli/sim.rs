@@ -105,7 +105,7 @@ fn default_gravity() -> [f64; 3] {
     [0.0, 0.0, -9.81]
 }
 fn default_dt() -> f64 {
-    0.005
+    cojump_core::backend::DEFAULT_DT
 }
 fn default_record() -> usize {
     4
@@ -151,7 +151,10 @@ pub fn prepare(path: &Path) -> Result<Prepared, CliError> {
             .span()
             .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
             .unwrap_or(0);
-        err(path, format!("line {line}: malformed scene: {}", e.message().trim()))
+        err(
+            path,
+            format!("line {line}: malformed scene: {}", e.message().trim()),
+        )
     })?;
     if !(file.dt.is_finite() && file.dt > 0.0 && file.dt <= 0.05) {
         return Err(err(
