@@ -790,3 +790,20 @@ fn stress_many_problems_converge() {
         failures.len()
     );
 }
+
+/// A case that once stalled (k = 20, cold, r = 1e-4·diag + 1e-8).
+#[test]
+fn regression_k20_cold() {
+    let owned = random_problem_r(
+        9432647943692982677,
+        20,
+        1,
+        10f64.powf(-3.986713253448375),
+        1e-8,
+        true,
+    );
+    let p = owned.problem();
+    let mut lambda = vec![0.0; p.dim()];
+    let stats = pgs().solve(&p, &mut lambda).unwrap();
+    assert_eq!(stats.status, SolveStatus::Solved, "{stats:?}");
+}

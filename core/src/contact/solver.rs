@@ -37,8 +37,8 @@
 //!    objective, until the natural-map residual decreases). With the active set right this is
 //!    Newton's method on the KKT system of the whole problem, magnitudes *and* slip
 //!    directions, so it converges quadratically, including in the directions where `H` is only
-//!    the regularisation `r` (rank-deficient `A`) where Gauss–Seidel crawls. A step that had to
-//!    be cut (the active set is changing) ends the phase.
+//!    the regularisation `r` (rank-deficient `A`) where Gauss–Seidel crawls. (Ending the
+//!    phase after a cut step saved ~10 % cold at k = 16 but stalled one of 20 000 problems.)
 //! 2. **One block Gauss–Seidel sweep**: each 3×3 block subproblem solved *exactly* in its
 //!    Coulomb cone ([`cone_block`]). It never increases the objective and is what changes the
 //!    active set (contacts that activate, release, start or stop sliding). A cold start runs
@@ -50,9 +50,9 @@
 //! workspace has grown to the largest problem seen. The stopping rule is [`kkt_residual`] ≤
 //! [`PgsSettings::tolerance`] (1e-8), confirmed on an exactly recomputed gradient; after
 //! [`PgsSettings::max_iterations`] (200) iterations the last iterate (the best in objective) is
-//! returned with [`SolveStatus::MaxIterations`]. Over 20 000 generated problems of the test
+//! returned with [`SolveStatus::MaxIterations`]. Over 50 000 generated problems of the test
 //! suite (1–20 contacts, 0–3 unilateral rows, μ ∈ [0, 1.2], r = 1e-4…1e-2 · diag(A) + 1e-10
-//! or 1e-8, compressive and separating, cold and warm) none needs more than 14 iterations.
+//! or 1e-8, compressive and separating, cold and warm) none needs more than 61 iterations.
 //!
 //! Why this and not the other options (bench: `taskset -c 0 cargo bench -p cojump-core
 //! --features clarabel --bench contact`, one pinned core, µs per solve, cold / warm):
@@ -60,9 +60,9 @@
 //! | k  | before: PGS + frozen-direction polish | this solver | clarabel (reused) |
 //! |----|---------------------------------------|-------------|-------------------|
 //! | 4  | 11.0 / 7.5                            | 4.6 / 2.2   | 42                |
-//! | 8  | 30.7 / 21.2                           | 13.1 / 5.9  | 109               |
-//! | 16 | 520 / 373 (some never converge)       | 82 / 23     | 418               |
-//! | 20 | –                                     | 173 / 48    | 673               |
+//! | 8  | 30.7 / 21.2                           | 13.1 / 6.2  | 109               |
+//! | 16 | 520 / 373 (some never converge)       | 79 / 23     | 418               |
+//! | 20 | –                                     | 176 / 47    | 673               |
 //!
 //! The previous polish froze each sliding contact's direction (one magnitude variable), so the
 //! slip angles were left to Gauss–Seidel: at 16 contacts it stalled at residual ~1e-7 and hit
@@ -73,8 +73,7 @@
 //! factorisations of the (smaller) active set. A semismooth Newton on the natural map needs an
 //! unsymmetric LU of the same size and a merit function that is not the objective; the
 //! active-set Newton above keeps the symmetric positive definite system and the objective as
-//! its merit, and has not needed a fallback on any generated problem. Over-relaxation of the
-//! sweeps ([`PgsSettings::omega`]) did not help once the Newton phase handles the end game.
+//! its merit, and has not needed a fallback on any generated problem.
 
 use alloc::format;
 use alloc::vec::Vec;
@@ -543,12 +542,7 @@ impl PgsSolver {
     /// One Newton step on the current active set with a projected backtracking line search
     /// (module docs). `residual` is the current one; returns the new one when a step was
     /// taken (`y` kept current), `None` when no step decreased the objective (λ, y unchanged).
-    fn newton(
-        &mut self,
-        p: &ContactProblem,
-        lambda: &mut [f64],
-        residual: f64,
-    ) -> Option<(f64, bool)> {
+    fn newton(&mut self, p: &ContactProblem, lambda: &mut [f64], residual: f64) -> Option<f64> {
         let m = p.dim();
         let a = p.a.as_slice();
         // Classify.
@@ -685,7 +679,7 @@ impl PgsSolver {
             if accept {
                 lambda.copy_from_slice(&self.cand);
                 core::mem::swap(&mut self.y, &mut self.ycand);
-                return Some((self.residual(p, lambda), alpha == 1.0));
+                return Some(self.residual(p, lambda));
             }
             alpha *= 0.5;
         }
@@ -843,13 +837,7 @@ impl ContactSolver for PgsSolver {
             if every > 0 && iterations >= first_newton && (iterations - first_newton) % every == 0 {
                 for _ in 0..self.settings.newton_steps {
                     match self.newton(p, lambda, residual) {
-                        Some((r, full)) => {
-                            residual = r;
-                            // A cut step: the active set is changing; let a sweep sort it.
-                            if !full {
-                                break;
-                            }
-                        }
+                        Some(r) => residual = r,
                         None => break,
                     }
                     if residual <= tol {
