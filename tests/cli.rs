@@ -175,7 +175,15 @@ fn bad_inputs_fail_with_one_line() {
 fn sim_writes_a_trajectory_of_the_example_scene() {
     let out = std::env::temp_dir().join(format!("cojump-traj-{}.json", std::process::id()));
     let out_s = out.display().to_string();
-    let (code, _, err) = cojump(&["sim", "--scene", "configs/scene-stack.toml", "--seconds", "0.5", "--out", &out_s]);
+    let (code, _, err) = cojump(&[
+        "sim",
+        "--scene",
+        "configs/scene-stack.toml",
+        "--seconds",
+        "0.5",
+        "--out",
+        &out_s,
+    ]);
     assert_eq!(code, 0, "{err}");
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(doc["backend"], "native");
@@ -188,23 +196,52 @@ fn sim_writes_a_trajectory_of_the_example_scene() {
     let last = jumper["samples"].as_array().unwrap().last().unwrap();
     assert_eq!(last["joints"].as_array().unwrap().len(), 12);
     // The jumper stands on the board: its feet carry (about) its weight after 0.5 s.
-    let fz: f64 = (0..4).map(|k| last["contact"]["feet"][k][2].as_f64().unwrap()).sum();
+    let fz: f64 = (0..4)
+        .map(|k| last["contact"]["feet"][k][2].as_f64().unwrap())
+        .sum();
     assert!(fz > 50.0, "jumper feet carry {fz} N");
-    assert!(!std::fs::read_dir(out.parent().unwrap()).unwrap().any(|e| {
-        e.unwrap().file_name().to_string_lossy().starts_with(".cojump-traj")
-    }), "no temporary file left behind");
+    assert!(
+        !std::fs::read_dir(out.parent().unwrap()).unwrap().any(|e| {
+            e.unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with(".cojump-traj")
+        }),
+        "no temporary file left behind"
+    );
 }
 
 #[test]
 fn bad_scenes_fail_with_one_line() {
-    let out = std::env::temp_dir().join("cojump-never-written.json").display().to_string();
-    let unknown = tmp("unknown.toml", "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nwheels = 4\n");
-    assert_one_line_error(&["sim", "--scene", &unknown, "--out", &out], "unknown field `wheels`");
-    let missing = tmp("missing.toml", "[[robot]]\nname = \"a\"\nurdf = \"nope.urdf\"\n");
+    let out = std::env::temp_dir()
+        .join("cojump-never-written.json")
+        .display()
+        .to_string();
+    let unknown = tmp(
+        "unknown.toml",
+        "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nwheels = 4\n",
+    );
+    assert_one_line_error(
+        &["sim", "--scene", &unknown, "--out", &out],
+        "unknown field `wheels`",
+    );
+    let missing = tmp(
+        "missing.toml",
+        "[[robot]]\nname = \"a\"\nurdf = \"nope.urdf\"\n",
+    );
     assert_one_line_error(&["sim", "--scene", &missing, "--out", &out], "nope.urdf");
-    let stand = tmp("stand.toml", "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nstand_on = \"b\"\n");
-    assert_one_line_error(&["sim", "--scene", &stand, "--out", &out], "stand_on: no earlier robot \"b\"");
-    let dt = tmp("dt.toml", "dt = -1.0\n[[robot]]\nname = \"a\"\nurdf = \"go1\"\n");
+    let stand = tmp(
+        "stand.toml",
+        "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nstand_on = \"b\"\n",
+    );
+    assert_one_line_error(
+        &["sim", "--scene", &stand, "--out", &out],
+        "stand_on: no earlier robot \"b\"",
+    );
+    let dt = tmp(
+        "dt.toml",
+        "dt = -1.0\n[[robot]]\nname = \"a\"\nurdf = \"go1\"\n",
+    );
     assert_one_line_error(&["sim", "--scene", &dt, "--out", &out], "dt: must be in");
     assert!(!std::path::Path::new(&out).exists());
     assert_one_line_error(&["bench", "--backend", "warp"], "--backend warp");
