@@ -7,15 +7,16 @@
 //! `F = I_c S` of a dof is carried up its ancestor chain, and each ancestor's entry
 //! `M[λ, k] = S_λᵀ F` just reads a component of it.
 //!
-//! Inputs ⇒ outputs: `q` ⇒ `mass_matrix` (with armature on the diagonal), `inertia_crb`, and
-//! the position kinematics (`x_parent_joint`, `x_world_joint`, `s_world`, which callers such
-//! as the native stepper read after it); `mass_matrix` ⇒ `mass_factor`.
+//! Inputs ⇒ outputs: `q` ⇒ `mass_matrix` (with armature on the diagonal), `inertia_crb` and
+//! `x_parent_joint`; `mass_matrix` ⇒ `mass_factor`. No world quantity (`x_world_joint`,
+//! `s_world`, …) is updated: run [`crate::kinematics::forward_kinematics`] for them (the
+//! native stepper runs `forward_kinematics_velocity` after CRBA).
 
 use nalgebra::DMatrix;
 
 use crate::data::Data;
 use crate::error::{check_len, Result};
-use crate::kinematics::positions;
+use crate::kinematics::local_positions;
 use crate::model::{JointKind, Model, NO_DOF};
 use crate::rnea::{local_subspace, subspace_dot};
 
@@ -23,7 +24,7 @@ use crate::rnea::{local_subspace, subspace_dot};
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>> {
     check_len("q", model.nq, q.len())?;
     data.check(model)?;
-    positions(model, data, q);
+    local_positions(model, data, q);
     let nj = model.njoints();
     let nv = model.nv;
     for i in 1..nj {
@@ -86,18 +87,46 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
 /// come precomputed ([`Model::dof_ancestors`]): the ancestors of ancestor `i` of `k` are
 /// the tail of `k`'s list, so the inner loops read independent indices instead of chasing
 /// `dof_parent` links one dependent load at a time.
+///
+/// A floating base takes a fixed-size path for its dense 6×6 block (`factorize_floating`).
+///
+/// Writes only the diagonal and the chains' entries: the rest of `mass_factor` (the strictly
+/// upper part and the lower entries off the chains) is never written and stays zero from
+/// [`Data::new`].
 pub fn factorize_mass_matrix(model: &Model, data: &mut Data) {
     let nv = model.nv;
     let start = &model.dof_ancestor_start;
     let anc = &model.dof_ancestors;
-    data.mass_factor.copy_from(&data.mass_matrix);
     // Column-major: entry (r, c) at r + c nv. Ancestors have smaller indices, so every entry
     // used is on or below the diagonal.
     let h = data.mass_factor.as_mut_slice();
-    // What makes the unchecked accesses below sound: h is nv × nv, and every dof index in
-    // `dof_ancestors` is below nv (built so by `ModelBuilder::build`).
-    assert_eq!(h.len(), nv * nv, "mass_factor is nv × nv");
+    let m = data.mass_matrix.as_slice();
+    // What makes the unchecked accesses below sound: h and m are nv × nv, and every dof
+    // index in `dof_ancestors` is below nv (built so by `ModelBuilder::build`).
+    assert!(
+        h.len() == nv * nv && m.len() == nv * nv,
+        "mass matrices are nv × nv"
+    );
+    assert!(
+        start.len() == nv + 1,
+        "dof_ancestor_start has nv + 1 entries"
+    );
     debug_assert!(anc.iter().all(|&j| j < nv));
+    // Copy only the entries the factor uses (diagonal and ancestor chains, about a third of
+    // the matrix); the others are never written and stay zero from `Data::new`.
+    for k in 0..nv {
+        // SAFETY: k, i < nv, so every index is below nv².
+        unsafe {
+            *h.get_unchecked_mut(k + k * nv) = *m.get_unchecked(k + k * nv);
+            for &i in anc.get_unchecked(start[k]..start[k + 1]) {
+                *h.get_unchecked_mut(k + i * nv) = *m.get_unchecked(k + i * nv);
+            }
+        }
+    }
+    if model.is_floating() {
+        factorize_floating(nv, start, anc, h);
+        return;
+    }
     for k in (0..nv).rev() {
         let chain = &anc[start[k]..start[k + 1]];
         let inv_hkk = 1.0 / h[k + k * nv];
@@ -114,6 +143,79 @@ pub fn factorize_mass_matrix(model: &Model, data: &mut Data) {
                 }
                 *h.get_unchecked_mut(k + i * nv) = a;
             }
+        }
+    }
+}
+
+/// [`factorize_mass_matrix`] for a floating base (dofs 0–5): every other dof's chain ends
+/// with the base dofs 5, 4, …, 0, so its row splits into a short "local" part (its ancestors
+/// above the base) and six base entries, handled with fixed-size code.
+///
+/// About two thirds of the updates are rank-1 updates `B −= u uᵀ / d_k` of the dense 6×6
+/// base block `B` by the base part `u` of row k. Nothing reads `B` before the base dofs are
+/// eliminated (a non-base dof only reads its own row), so these are summed in a local block
+/// and applied once; the base block is then factorised in registers.
+///
+/// Preconditions (checked by the caller): `h` is `nv × nv`, `start`/`anc` are the model's
+/// chains with every index below `nv`, and `nv ≥ 6`.
+fn factorize_floating(nv: usize, start: &[usize], anc: &[usize], h: &mut [f64]) {
+    // Σ u uᵀ / d_k over the non-base dofs k, lower triangle.
+    let mut acc = [[0.0f64; 6]; 6];
+    for k in (6..nv).rev() {
+        let chain = &anc[start[k]..start[k + 1]];
+        let local = &chain[..chain.len() - 6];
+        debug_assert!(chain[local.len()..].iter().rev().copied().eq(0..6));
+        // SAFETY (all unchecked accesses of this loop): i, j, k < nv and b < 6 ≤ nv, so every
+        // index is below nv² = h.len().
+        let mut u = [0.0f64; 6];
+        for (b, ub) in u.iter_mut().enumerate() {
+            *ub = unsafe { *h.get_unchecked(k + b * nv) };
+        }
+        let inv_hkk = 1.0 / unsafe { *h.get_unchecked(k + k * nv) };
+        for (ii, &i) in local.iter().enumerate() {
+            unsafe {
+                // Row k's entries at i's ancestors are still unscaled here (scaled later,
+                // nearest ancestor first).
+                let hki = *h.get_unchecked(k + i * nv);
+                let a = hki * inv_hkk;
+                *h.get_unchecked_mut(i + i * nv) -= a * hki;
+                for &j in local.get_unchecked(ii + 1..) {
+                    *h.get_unchecked_mut(i + j * nv) -= a * *h.get_unchecked(k + j * nv);
+                }
+                for (b, ub) in u.iter().enumerate() {
+                    *h.get_unchecked_mut(i + b * nv) -= a * ub;
+                }
+                *h.get_unchecked_mut(k + i * nv) = a;
+            }
+        }
+        for b in 0..6 {
+            let a = u[b] * inv_hkk;
+            for c in 0..=b {
+                acc[b][c] += a * u[c];
+            }
+            unsafe { *h.get_unchecked_mut(k + b * nv) = a };
+        }
+    }
+    // The base block: B − acc, then its own Lᵀ D L (dof k's ancestors are k − 1, …, 0).
+    let mut blk = [[0.0f64; 6]; 6];
+    for r in 0..6 {
+        for c in 0..=r {
+            blk[r][c] = h[r + c * nv] - acc[r][c];
+        }
+    }
+    for k in (0..6).rev() {
+        let inv = 1.0 / blk[k][k];
+        for i in (0..k).rev() {
+            let a = blk[k][i] * inv;
+            for j in 0..=i {
+                blk[i][j] -= a * blk[k][j];
+            }
+            blk[k][i] = a;
+        }
+    }
+    for r in 0..6 {
+        for c in 0..=r {
+            h[r + c * nv] = blk[r][c];
         }
     }
 }

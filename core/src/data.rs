@@ -7,10 +7,13 @@
 //! (`v`, `a`, `f`, `inertia_crb`) are local: body i's joint frame, about its origin
 //! (Pinocchio's `data.v`, `data.a_gf`, `data.f`, `data.Ycrb`).
 //!
-//! Who fills what: every algorithm that takes `q` fills the position kinematics
-//! (`x_parent_joint`, `x_world_joint`, `s_world`); forward kinematics with velocities and ABA
-//! also fill the velocity-level `_world` fields; RNEA and CRBA work in local frames and fill
-//! their local fields (`v`, `a`, `f`, `inertia_crb`).
+//! Who fills what: every algorithm that takes `q` fills `x_parent_joint`. Forward kinematics
+//! and ABA fill the world position kinematics (`x_world_joint`, `s_world`); forward
+//! kinematics with velocities and ABA also the velocity-level `_world` fields. RNEA and CRBA
+//! work in local frames and fill only their local fields (`v`, `a`, `f`, `inertia_crb`) and
+//! `x_parent_joint`, not the `_world` ones (RNEA with external forces excepted: it fills
+//! `x_world_joint` and `s_world`). Jacobians, frame placements and world inertias read
+//! the `_world` fields, so run forward kinematics before them.
 
 use alloc::vec;
 use alloc::vec::Vec;
@@ -27,7 +30,8 @@ pub struct Data {
     /// Gravity used by RNEA, ABA and the potential energy, world frame, m/s². Starts as the
     /// model's default; set it at run time (e.g. for a gravity curriculum).
     pub gravity: Vec3,
-    /// `x_world_joint[i]`: joint i's frame in the world (Pinocchio's `oMi`).
+    /// `x_world_joint[i]`: joint i's frame in the world (Pinocchio's `oMi`); forward
+    /// kinematics and ABA fill it, RNEA and CRBA do not.
     pub x_world_joint: Vec<Se3>,
     /// `x_parent_joint[i]`: joint i's frame in its parent joint's frame at the current `q`
     /// (Pinocchio's `liMi`; for the free-flyer, the base in the world).

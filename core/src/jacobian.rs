@@ -3,7 +3,8 @@
 //! angular velocity. Also the velocity-product term `J̇ v` of a point, used by contact.
 //!
 //! Inputs ⇒ outputs: `x_world_joint`, `s_world` (and `v_world`, `a_bias_world` for velocity
-//! terms) from [`crate::kinematics`] ⇒ `J`, `J v`, `J̇ v`.
+//! terms) from [`crate::kinematics`] ⇒ `J`, `J v`, `J̇ v`. Every function here reads those
+//! fields, so run forward kinematics first: RNEA and CRBA do not fill them.
 
 use nalgebra::{DMatrix, Dyn, Matrix, Storage, StorageMut, U3, U6};
 
@@ -39,7 +40,8 @@ pub fn frame_jacobian<S: StorageMut<f64, U6, Dyn>>(
     Ok(())
 }
 
-/// 3×nv Jacobian of the world point `point` rigidly attached to joint `joint`'s body.
+/// 3×nv Jacobian of the world point `point` rigidly attached to joint `joint`'s body; needs
+/// forward kinematics.
 pub fn point_jacobian<S: StorageMut<f64, U3, Dyn>>(
     model: &Model,
     data: &Data,
@@ -58,7 +60,7 @@ pub fn point_jacobian<S: StorageMut<f64, U3, Dyn>>(
     Ok(())
 }
 
-/// Dense 6×nv frame Jacobian (convenience for tests and tools).
+/// Dense 6×nv frame Jacobian (convenience for tests and tools); needs forward kinematics.
 pub fn frame_jacobian_dense(model: &Model, data: &Data, frame: usize) -> DMatrix<f64> {
     let mut j = nalgebra::Matrix6xX::zeros(model.nv);
     // Sizes match by construction.
@@ -76,7 +78,8 @@ pub fn frame_velocity(model: &Model, data: &Data, frame: usize) -> Motion {
 }
 
 /// Classical acceleration of the world point `point` fixed on joint `joint`'s body when
-/// `q̈ = 0`: the `J̇ v` term of `p̈ = J q̈ + J̇ v`.
+/// `q̈ = 0`: the `J̇ v` term of `p̈ = J q̈ + J̇ v`; needs
+/// [`crate::kinematics::forward_kinematics_velocity`].
 pub fn point_acceleration_bias(model: &Model, data: &Data, joint: usize, point: &Vec3) -> Vec3 {
     let _ = model;
     let v = &data.v_world[joint];
@@ -85,7 +88,8 @@ pub fn point_acceleration_bias(model: &Model, data: &Data, joint: usize, point: 
     a.linear_at(point) + v.angular.cross(&v.linear_at(point))
 }
 
-/// `J̇ v` of frame `frame`'s origin (linear part only).
+/// `J̇ v` of frame `frame`'s origin (linear part only); needs
+/// [`crate::kinematics::forward_kinematics_velocity`].
 pub fn frame_acceleration_bias(model: &Model, data: &Data, frame: usize) -> Vec3 {
     let f = &model.frames[frame];
     let p = data.x_world_joint[f.parent_joint].act_point(&f.placement.translation);

@@ -1,6 +1,7 @@
 //! Forward kinematics: placements, motion subspaces, velocities and velocity-product
 //! accelerations of every body, in world Plücker coordinates; and the local placements
-//! `x_parent_joint` that the local-frame algorithms (RNEA, CRBA) need.
+//! `x_parent_joint` that the local-frame algorithms (RNEA, CRBA) need (they compute only
+//! those, so run forward kinematics after them for anything `_world`).
 //!
 //! Inputs ⇒ outputs: `q` ⇒ `x_parent_joint`, `x_world_joint`, `s_world`; `v` ⇒ `v_world`,
 //! `c_world`, `a_bias_world`; [`update_frames`] ⇒ `x_world_frame`; [`update_inertias`] ⇒
@@ -93,6 +94,20 @@ pub(crate) fn positions(model: &Model, data: &mut Data, q: &[f64]) {
         };
         data.x_world_joint[i] = x;
         data.x_parent_joint[i] = local;
+    }
+}
+
+/// Local position pass: `x_parent_joint` only (what RNEA and CRBA need). Leaves the world
+/// placements and subspaces untouched.
+pub(crate) fn local_positions(model: &Model, data: &mut Data, q: &[f64]) {
+    data.x_parent_joint[0] = Se3::IDENTITY;
+    let first = model.first_joint_index();
+    if model.is_floating() {
+        data.x_parent_joint[1] = base_placement(q);
+    }
+    for i in first..model.njoints() {
+        let j = &model.joints[i];
+        data.x_parent_joint[i] = joint_transform(j, q[j.idx_q]);
     }
 }
 

@@ -6,16 +6,18 @@
 //! through `x_parent_joint`; both use the joints' known rotation shapes.
 //!
 //! Inputs ⇒ outputs: `q, v, a, f_ext, gravity` ⇒ `tau = M(q) a + C(q, v) v + g(q) − Σ Jᵀ f_ext`
-//! (with `M` including armature), also `v`, `a`, `f` (local) and the position kinematics
-//! (`x_parent_joint`, `x_world_joint`, `s_world`, which callers such as the native stepper
-//! read after it). The velocity-level world fields (`v_world`, …) are not updated: run
-//! [`crate::kinematics::forward_kinematics_velocity`] for them.
+//! (with `M` including armature), also `v`, `a`, `f` (local) and `x_parent_joint`. No world
+//! quantity is updated (`x_world_joint`, `s_world`, `v_world`, …; filling them cost about a
+//! fifth of the call): run [`crate::kinematics::forward_kinematics`] or
+//! [`crate::kinematics::forward_kinematics_velocity`] for them. The one exception: with
+//! `f_ext`, which is given in world coordinates, the position kinematics (`x_world_joint`,
+//! `s_world`) are filled too.
 
 use nalgebra::DVector;
 
 use crate::data::Data;
 use crate::error::{check_len, Result};
-use crate::kinematics::positions;
+use crate::kinematics::{local_positions, positions};
 use crate::model::{Joint, JointKind, Model};
 use crate::spatial::{Force, Motion, Vec3};
 
@@ -109,7 +111,12 @@ fn rnea_impl<'d>(
         check_len("f_ext", model.njoints(), f.len())?;
     }
     data.check(model)?;
-    positions(model, data, q);
+    if f_ext.is_some() {
+        // The external wrenches are given in world coordinates.
+        positions(model, data, q);
+    } else {
+        local_positions(model, data, q);
+    }
     let nj = model.njoints();
     // Gravity enters as a fictitious upward acceleration of the world (RBDA §5.3).
     data.v[0] = Motion::ZERO;
