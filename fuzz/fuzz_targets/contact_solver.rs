@@ -81,6 +81,8 @@ fuzz_target!(|bytes: &[u8]| {
     if stats.status == SolveStatus::Solved {
         let scale = lambda.iter().fold(1e-300f64, |s, v| s.max(v.abs()));
         assert!(cone_violation(&p, &lambda) <= 1e-9 * scale, "{stats:?}");
-        assert!(kkt_residual(&p, &lambda) <= 1e-9);
+        // Solved means the stopping rule held: the residual is within the solver's tolerance.
+        let res = kkt_residual(&p, &lambda);
+        assert!(res <= solver.settings.tolerance * (1.0 + 1e-9), "{stats:?}: residual {res:e}");
     }
 });
