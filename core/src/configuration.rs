@@ -25,12 +25,9 @@ pub fn integrate(model: &Model, q: &[f64], v: &[f64], dt: f64, out: &mut [f64]) 
                     Vec3::new(v[iv + 3], v[iv + 4], v[iv + 5]) * dt,
                 );
                 let x1 = x0.compose(&exp6(&twist));
-                let mut quat = matrix_to_quaternion_xyzw(&x1.rotation);
-                // Keep the quaternion's sign continuous with the input's.
-                let dot: f64 = (0..4).map(|k| quat[k] * q[iq + 3 + k]).sum();
-                if dot < 0.0 {
-                    quat.iter_mut().for_each(|x| *x = -*x);
-                }
+                // Rotate the quaternion directly, q1 = q0 ⊗ exp(ω dt / 2): no matrix-to-
+                // quaternion conversion, and the sign stays continuous with the input's.
+                let quat = quaternion_times_exp(&q[iq + 3..iq + 7], &twist.angular);
                 out[iq..iq + 3].copy_from_slice(x1.translation.as_slice());
                 out[iq + 3..iq + 7].copy_from_slice(&quat);
             }
@@ -105,4 +102,30 @@ pub fn check_state(model: &Model, q: &[f64], v: Option<&[f64]>, tau: Option<&[f6
 /// Rotation matrix of a free-flyer configuration (convenience).
 pub fn base_rotation(q: &[f64]) -> crate::spatial::Mat3 {
     quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]])
+}
+
+/// `q ⊗ exp(w / 2)` for a quaternion `q = (x, y, z, w)` (normalised first) and a rotation
+/// vector `w` in the body frame: the orientation after rotating by `w` about body axes.
+fn quaternion_times_exp(q: &[f64], w: &Vec3) -> [f64; 4] {
+    let n = crate::math::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    let (ax, ay, az, aw) = (q[0] / n, q[1] / n, q[2] / n, q[3] / n);
+    let t2 = w.norm_squared();
+    let t = crate::math::sqrt(t2);
+    // exp(w/2) = (sin(t/2) w/t, cos(t/2)), with the Taylor series of sin(t/2)/t near 0.
+    let (k, c) = if t < 1e-4 {
+        (0.5 - t2 / 48.0, 1.0 - t2 / 8.0)
+    } else {
+        let (s, c) = crate::math::sin_cos(0.5 * t);
+        (s / t, c)
+    };
+    let (bx, by, bz, bw) = (w.x * k, w.y * k, w.z * k, c);
+    let out = [
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+        aw * bw - ax * bx - ay * by - az * bz,
+    ];
+    // Renormalise against round-off drift over many steps.
+    let m = crate::math::sqrt(out.iter().map(|x| x * x).sum::<f64>());
+    [out[0] / m, out[1] / m, out[2] / m, out[3] / m]
 }
