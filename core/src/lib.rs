@@ -22,6 +22,7 @@ pub mod backend;
 pub mod configuration;
 pub mod contact;
 pub mod crba;
+pub mod curriculum;
 pub mod data;
 pub mod energy;
 pub mod error;
@@ -29,10 +30,13 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod legs;
 pub mod math;
+pub mod metrics;
 pub mod model;
+pub mod randomization;
 pub mod rnea;
 pub mod scenes;
 pub mod spatial;
+pub mod task;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 

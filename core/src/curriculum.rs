@@ -1,0 +1,1364 @@
+//! The paper's curricula (§IV "Curriculum Learning Design"): gravity, target, initialization,
+//! delay and the flip torque assist, each behind the [`Curriculum`] trait, and a
+//! [`CurriculumSet`] that runs them in the paper's order.
+//!
+//! A curriculum reads cumulative [`TrainingStats`], advances its stage when a threshold is met,
+//! reports every advance as a [`Transition`] for the trainer's log, and writes the
+//! [`TaskParams`] it owns. Its whole state (settings included) is serde-serialisable, so a
+//! checkpoint resumes it exactly.
+//!
+//! # Units and thresholds
+//!
+//! * **Timesteps** ([`TrainingStats::timesteps`]) are counted as skrl's trainer counts them (the
+//!   paper's MAPPO is built on skrl): one per policy step of the *vectorised* environment, i.e.
+//!   per-env policy steps at 50 Hz, whatever the number of parallel envs. The paper's "timesteps
+//!   15k, 20k and 25k" are read in this unit: with its 4096 envs and 16-step rollouts, 15k is
+//!   ≈ 940 PPO iterations (61 M env transitions, 300 s of simulated time per env), which fits
+//!   its ~0.5 h per curriculum stage; 15k *env transitions* would be a quarter of a single
+//!   iteration. Every threshold is configurable, with its counter ([`Counter`]), so a user can
+//!   reinterpret them (e.g. multiply by the number of envs).
+//! * **Successes** ([`TrainingStats::successes`]) are successful episodes summed over all
+//!   parallel envs ("25k successful jumps across all parallel environments").
+//!
+//! # Order and gating
+//!
+//! The paper trains the curricula as sequential stages ("our training procedure is structured
+//! sequentially"; the flip assist comes "after the base jumping policy has been successfully
+//! acquired"). In a [`CurriculumSet`] with `sequential = true` (the default) a curriculum starts
+//! counting when the previous enabled one completes, and its thresholds are measured from that
+//! moment: gravity's timestep thresholds from the start of training, target's first 25k
+//! successes from the end of the gravity curriculum, and so on. A curriculum that has not started
+//! applies its stage-0 values (0.8 m / 0° target, 1.0 m upright start, no delay, full flip
+//! assist). With `sequential = false` all start together at the first update.
+//!
+//! Success-driven phases after the first are counted from the previous transition ("another N
+//! successes per phase"), so each phase sees at least N successes. The paper gives N only for the
+//! target's first phase (25k); we use 25k for every phase of every success-driven curriculum.
+//! A curriculum advances at most one stage per [`Curriculum::update`], so every stage is applied
+//! for at least one update; call it once per PPO iteration.
+//!
+//! # Disabled curricula
+//!
+//! A disabled curriculum (`enabled = false`) never transitions and applies its **final** values
+//! (9.81 m/s², the full target range, the stacked prone start at 0.77 m, the [1.0, 1.6] s delay,
+//! no flip torque): that is what the paper's ablations do ("w/o gravity curriculum" trains under
+//! full Earth gravity; "w/o initialization curriculum" starts Robot J in contact, prone on Robot
+//! L), and what the task is once training is over.
+
+use crate::error::{CoreError, Result};
+use alloc::format;
+use alloc::string::String;
+use alloc::vec;
+use alloc::vec::Vec;
+use core::f64::consts::{FRAC_PI_2, PI};
+
+/// Degrees per radian, for descriptions.
+const DEG: f64 = 180.0 / PI;
+
+/// Slack when counting how many fixed steps cover a range: (1.0 − 0.8) / 0.1 is
+/// 2.0000000000000004 in floating point, which must count as 2 phases, not 3.
+const PHASE_EPS: f64 = 1e-9;
+
+// ---------------------------------------------------------------------------------------------
+// Statistics, parameters, transitions
+// ---------------------------------------------------------------------------------------------
+
+/// Cumulative training statistics the trainer hands to the curricula.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct TrainingStats {
+    /// Policy steps of the vectorised env since training began (one per `step` of the whole
+    /// batch of parallel envs, skrl's count; see the module docs).
+    pub timesteps: u64,
+    /// Successful episodes (paper eq. "1(success)") summed over all parallel envs.
+    pub successes: u64,
+    /// Finished episodes summed over all parallel envs (for custom curricula and logs).
+    pub episodes: u64,
+}
+
+impl TrainingStats {
+    /// The value of one counter.
+    pub fn count(&self, counter: Counter) -> u64 {
+        match counter {
+            Counter::Timesteps => self.timesteps,
+            Counter::Successes => self.successes,
+        }
+    }
+}
+
+/// Which cumulative statistic a threshold counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Counter {
+    /// [`TrainingStats::timesteps`].
+    Timesteps,
+    /// [`TrainingStats::successes`].
+    Successes,
+}
+
+/// The task parameters the curricula own; the environment reads them at each reset.
+///
+/// `Default` is the nominal task — every curriculum finished (or disabled).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct TaskParams {
+    /// Gravitational acceleration magnitude, m/s² (gravity curriculum).
+    pub gravity: f64,
+    /// Target yaw is sampled in [0, `target_yaw_max`], rad (target curriculum).
+    pub target_yaw_max: f64,
+    /// Lower end of the sampled target height range, m (target curriculum).
+    pub target_height_min: f64,
+    /// Upper end of the sampled target height range, m (target curriculum).
+    pub target_height_max: f64,
+    /// Robot J's initial base height above Robot L, m (initialization curriculum).
+    pub init_height: f64,
+    /// Robot J's initial orientation, interpolated from upright (0) to prone on Robot L's back
+    /// (1); dimensionless (initialization curriculum).
+    pub init_orientation: f64,
+    /// Settling delay sampled in [`settling_delay_min`, `settling_delay_max`], s, during which
+    /// actions are clamped to zero (delay curriculum).
+    ///
+    /// [`settling_delay_min`]: TaskParams::settling_delay_min
+    /// [`settling_delay_max`]: TaskParams::settling_delay_max
+    pub settling_delay_min: f64,
+    /// Upper end of the settling delay range, s (delay curriculum).
+    pub settling_delay_max: f64,
+    /// Assistive pitching torque applied to Robot J during forward jumps, N·m (flip curriculum).
+    pub flip_torque: f64,
+}
+
+impl Default for TaskParams {
+    fn default() -> Self {
+        Self {
+            gravity: 9.81,
+            target_yaw_max: FRAC_PI_2,
+            target_height_min: 0.8,
+            target_height_max: 1.0,
+            init_height: 0.77,
+            init_orientation: 1.0,
+            settling_delay_min: 1.0,
+            settling_delay_max: 1.6,
+            flip_torque: 0.0,
+        }
+    }
+}
+
+/// One stage advance, for the trainer's log.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Transition {
+    /// [`Curriculum::name`] of the curriculum that advanced.
+    pub curriculum: &'static str,
+    /// Stage before.
+    pub from_stage: usize,
+    /// Stage after.
+    pub to_stage: usize,
+    /// [`TrainingStats::timesteps`] at the update that advanced it.
+    pub at_timesteps: u64,
+    /// [`TrainingStats::successes`] at the update that advanced it.
+    pub at_successes: u64,
+    /// Human-readable change, e.g. `"gravity 7.00 → 7.94 m/s²"`.
+    pub description: String,
+}
+
+// ---------------------------------------------------------------------------------------------
+// The trait
+// ---------------------------------------------------------------------------------------------
+
+/// A curriculum: reads training statistics, advances its stage, writes the task parameters it
+/// owns.
+pub trait Curriculum {
+    /// Short name (`"gravity"`, `"target"`, …), also the settings key.
+    fn name(&self) -> &'static str;
+    /// Whether it is switched on; a disabled curriculum applies its final values.
+    fn enabled(&self) -> bool;
+    /// Current stage, `0..num_stages()`; stage 0 is the easiest task.
+    fn stage(&self) -> usize;
+    /// Number of stages, the initial one included.
+    fn num_stages(&self) -> usize;
+    /// Disabled, or at its last stage.
+    fn is_complete(&self) -> bool {
+        !self.enabled() || self.stage() + 1 >= self.num_stages()
+    }
+    /// Whether it has started counting (a curriculum waiting for the previous one has not).
+    fn is_started(&self) -> bool;
+    /// (Re)starts it at stage 0, measuring its thresholds from `at`.
+    fn start(&mut self, at: &TrainingStats);
+    /// Advances at most one stage if its next threshold is met; `None` when disabled, not
+    /// started, complete, or the threshold is not reached.
+    fn update(&mut self, stats: &TrainingStats) -> Option<Transition>;
+    /// Writes the parameters it owns for its current stage (its final values when disabled).
+    fn apply(&self, params: &mut TaskParams);
+    /// One line for progress bars, e.g. `"gravity 1/3: 7.94 m/s²"`.
+    fn describe(&self) -> String;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shared pieces
+// ---------------------------------------------------------------------------------------------
+
+/// When a phased curriculum advances: the first phase after `first` counts from its start, each
+/// later one after `every` more counts from the previous transition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct PhaseSchedule {
+    /// What is counted.
+    pub counter: Counter,
+    /// Counts from the curriculum's start to its first transition.
+    pub first: u64,
+    /// Counts from each transition to the next.
+    pub every: u64,
+}
+
+impl Default for PhaseSchedule {
+    /// 25k successes for every phase: the paper's number for the target's first phase, the only
+    /// one it gives.
+    fn default() -> Self {
+        Self::successes(25_000, 25_000)
+    }
+}
+
+impl PhaseSchedule {
+    /// A success-driven schedule.
+    pub const fn successes(first: u64, every: u64) -> Self {
+        Self {
+            counter: Counter::Successes,
+            first,
+            every,
+        }
+    }
+
+    /// Checks it; `key` names it in the error (e.g. `"curriculum.target.schedule"`).
+    pub fn validate(&self, key: &str) -> Result<()> {
+        if self.every == 0 {
+            return Err(CoreError::invalid(
+                format!("{key}.every"),
+                "must be ≥ 1 (0 would run every phase at once)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Progress state shared by all curricula.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+struct Progress {
+    stage: usize,
+    /// Statistics when it started; `None` while waiting for the previous curriculum.
+    origin: Option<TrainingStats>,
+    /// Statistics at the last transition (or the start).
+    phase_start: TrainingStats,
+}
+
+impl Progress {
+    fn started_at_zero() -> Self {
+        Self {
+            stage: 0,
+            origin: Some(TrainingStats::default()),
+            phase_start: TrainingStats::default(),
+        }
+    }
+
+    fn waiting() -> Self {
+        Self {
+            stage: 0,
+            origin: None,
+            phase_start: TrainingStats::default(),
+        }
+    }
+
+    fn start(&mut self, at: &TrainingStats) {
+        *self = Self {
+            stage: 0,
+            origin: Some(*at),
+            phase_start: *at,
+        };
+    }
+
+    /// Whether a phased curriculum with `last_stage` is due to advance.
+    fn phase_due(
+        &self,
+        schedule: &PhaseSchedule,
+        last_stage: usize,
+        stats: &TrainingStats,
+    ) -> bool {
+        if self.origin.is_none() || self.stage >= last_stage {
+            return false;
+        }
+        let need = if self.stage == 0 {
+            schedule.first
+        } else {
+            schedule.every
+        };
+        let done = stats
+            .count(schedule.counter)
+            .saturating_sub(self.phase_start.count(schedule.counter));
+        done >= need
+    }
+
+    fn advance(
+        &mut self,
+        curriculum: &'static str,
+        stats: &TrainingStats,
+        change: String,
+    ) -> Transition {
+        let from_stage = self.stage;
+        self.stage += 1;
+        self.phase_start = *stats;
+        Transition {
+            curriculum,
+            from_stage,
+            to_stage: self.stage,
+            at_timesteps: stats.timesteps,
+            at_successes: stats.successes,
+            description: format!("{curriculum} {from_stage} → {}: {change}", self.stage),
+        }
+    }
+}
+
+/// Number of `step`-sized phases from `start` to `end` (the last may be shorter).
+fn phases_between(start: f64, end: f64, step: f64) -> usize {
+    if end <= start {
+        0
+    } else {
+        libm::ceil((end - start) / step - PHASE_EPS) as usize
+    }
+}
+
+/// The value after `k` of `n` fixed steps from `start` towards `end`; exactly `end` at `k ≥ n`.
+fn stepped(start: f64, end: f64, step: f64, k: usize, n: usize) -> f64 {
+    if k >= n {
+        end
+    } else if end >= start {
+        start + k as f64 * step
+    } else {
+        start - k as f64 * step
+    }
+}
+
+/// Linear interpolation, exact at both ends (`t = 0` gives `a`, `t = 1` gives `b`).
+fn lerp(a: f64, b: f64, t: f64) -> f64 {
+    a * (1.0 - t) + b * t
+}
+
+fn check_finite_pos(key: &str, what: &str, x: f64) -> Result<()> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(CoreError::invalid(
+            format!("{key}.{what}"),
+            format!("must be finite and > 0, got {x}"),
+        ))
+    }
+}
+
+fn check_finite_nonneg(key: &str, what: &str, x: f64) -> Result<()> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(())
+    } else {
+        Err(CoreError::invalid(
+            format!("{key}.{what}"),
+            format!("must be finite and ≥ 0, got {x}"),
+        ))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Gravity
+// ---------------------------------------------------------------------------------------------
+
+/// Settings of the gravity curriculum (§IV-A): 7.0 → 9.81 m/s² at timesteps 15k, 20k, 25k.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct GravitySettings {
+    /// Switched on. Off: 9.81 m/s² (the last of `values`) throughout.
+    pub enabled: bool,
+    /// What `thresholds` count.
+    pub counter: Counter,
+    /// Strictly increasing counts, from the curriculum's start, at which stage k+1 begins.
+    pub thresholds: Vec<u64>,
+    /// Gravity magnitude of each stage, m/s²; one more than `thresholds`. The paper gives only
+    /// the ends (7.0, 9.81) and three steps; the default spaces them evenly, rounded to
+    /// 0.01 m/s²: 7.0, 7.94, 8.87, 9.81 (short decimals also survive a JSON checkpoint
+    /// bit-exactly).
+    pub values: Vec<f64>,
+}
+
+impl Default for GravitySettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            counter: Counter::Timesteps,
+            thresholds: vec![15_000, 20_000, 25_000],
+            values: vec![7.0, 7.94, 8.87, 9.81],
+        }
+    }
+}
+
+impl GravitySettings {
+    /// Checks it (keys `curriculum.gravity.*`).
+    pub fn validate(&self) -> Result<()> {
+        let key = "curriculum.gravity";
+        if self.values.len() != self.thresholds.len() + 1 {
+            return Err(CoreError::invalid(
+                format!("{key}.values"),
+                format!(
+                    "needs one value per stage, {} for {} thresholds, got {}",
+                    self.thresholds.len() + 1,
+                    self.thresholds.len(),
+                    self.values.len()
+                ),
+            ));
+        }
+        if self.thresholds.windows(2).any(|w| w[0] >= w[1]) {
+            return Err(CoreError::invalid(
+                format!("{key}.thresholds"),
+                format!("must be strictly increasing, got {:?}", self.thresholds),
+            ));
+        }
+        for &g in &self.values {
+            check_finite_pos(key, "values", g)?;
+        }
+        Ok(())
+    }
+}
+
+/// The gravity curriculum: owns [`TaskParams::gravity`].
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct GravityCurriculum {
+    settings: GravitySettings,
+    progress: Progress,
+}
+
+impl GravityCurriculum {
+    /// Validates the settings; started at zero statistics.
+    pub fn new(settings: GravitySettings) -> Result<Self> {
+        settings.validate()?;
+        Ok(Self {
+            settings,
+            progress: Progress::started_at_zero(),
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &GravitySettings {
+        &self.settings
+    }
+
+    /// Gravity magnitude now, m/s².
+    pub fn gravity(&self) -> f64 {
+        let v = &self.settings.values;
+        if self.settings.enabled {
+            v[self.progress.stage]
+        } else {
+            v[v.len() - 1]
+        }
+    }
+}
+
+impl Curriculum for GravityCurriculum {
+    fn name(&self) -> &'static str {
+        "gravity"
+    }
+    fn enabled(&self) -> bool {
+        self.settings.enabled
+    }
+    fn stage(&self) -> usize {
+        self.progress.stage
+    }
+    fn num_stages(&self) -> usize {
+        self.settings.values.len()
+    }
+    fn is_started(&self) -> bool {
+        self.progress.origin.is_some()
+    }
+    fn start(&mut self, at: &TrainingStats) {
+        self.progress.start(at);
+    }
+    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
+        let origin = self.progress.origin?;
+        let s = &self.settings;
+        let stage = self.progress.stage;
+        if !s.enabled || stage >= s.thresholds.len() {
+            return None;
+        }
+        // Thresholds count from the start, not from the previous step: the paper gives them as
+        // absolute timesteps.
+        let done = stats
+            .count(s.counter)
+            .saturating_sub(origin.count(s.counter));
+        if done < s.thresholds[stage] {
+            return None;
+        }
+        let change = format!("{:.2} → {:.2} m/s²", s.values[stage], s.values[stage + 1]);
+        Some(self.progress.advance(self.name(), stats, change))
+    }
+    fn apply(&self, params: &mut TaskParams) {
+        params.gravity = self.gravity();
+    }
+    fn describe(&self) -> String {
+        describe_line(self, format!("{:.2} m/s²", self.gravity()))
+    }
+}
+
+fn describe_line(c: &dyn Curriculum, now: String) -> String {
+    if !c.enabled() {
+        format!("{}: off ({now})", c.name())
+    } else if !c.is_started() {
+        format!("{}: waiting ({now})", c.name())
+    } else {
+        format!("{} {}/{}: {now}", c.name(), c.stage(), c.num_stages() - 1)
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Target
+// ---------------------------------------------------------------------------------------------
+
+/// Settings of the target curriculum (§IV-B): a fixed 0.8 m / 0° target until 25k successes, then
+/// the yaw range grows by 15° per phase to 90°, then the height range by 0.1 m per phase to
+/// `height_max`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct TargetSettings {
+    /// Switched on. Off: the full range (yaw ≤ `yaw_max`, height in [`initial_height`,
+    /// `height_max`]) throughout.
+    ///
+    /// [`initial_height`]: TargetSettings::initial_height
+    pub enabled: bool,
+    /// The fixed initial target height and the lower end of the height range, m.
+    pub initial_height: f64,
+    /// Yaw range increment per phase, degrees (15°; degrees because the paper and config files
+    /// speak them, and they stay exact decimals).
+    pub yaw_step_deg: f64,
+    /// Final yaw range maximum, degrees (90°); [`TaskParams::target_yaw_max`] gets it in rad.
+    pub yaw_max_deg: f64,
+    /// Height range increment per phase, m (0.1 m).
+    pub height_step: f64,
+    /// Final height range maximum, m. 1.0 m for the paper's Aliengo–Go1 base policy; the Js01
+    /// fine-tune uses 1.6 m (Simulation Setup) or 2.0 m (Appendix) — the paper says both, see
+    /// [`TargetSettings::js01_setup`] and [`TargetSettings::js01_appendix`].
+    pub height_max: f64,
+    /// When phases advance; default 25k successes for the first (the paper) and 25k more per
+    /// later phase (our choice: the paper is silent).
+    pub schedule: PhaseSchedule,
+}
+
+impl Default for TargetSettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            initial_height: 0.8,
+            yaw_step_deg: 15.0,
+            yaw_max_deg: 90.0,
+            height_step: 0.1,
+            height_max: 1.0,
+            schedule: PhaseSchedule::default(),
+        }
+    }
+}
+
+impl TargetSettings {
+    /// The paper's Js01–Go2 fine-tune per "Simulation Setup": `h_max` = 1.6 m.
+    pub fn js01_setup() -> Self {
+        Self {
+            height_max: 1.6,
+            ..Self::default()
+        }
+    }
+
+    /// The paper's Js01–Go2 fine-tune per the Appendix: `h_max` = 2.0 m.
+    pub fn js01_appendix() -> Self {
+        Self {
+            height_max: 2.0,
+            ..Self::default()
+        }
+    }
+
+    /// Checks it (keys `curriculum.target.*`).
+    pub fn validate(&self) -> Result<()> {
+        let key = "curriculum.target";
+        check_finite_pos(key, "initial_height", self.initial_height)?;
+        check_finite_pos(key, "yaw_step_deg", self.yaw_step_deg)?;
+        check_finite_pos(key, "height_step", self.height_step)?;
+        if !(0.0..=180.0).contains(&self.yaw_max_deg) {
+            return Err(CoreError::invalid(
+                format!("{key}.yaw_max_deg"),
+                format!("must be in [0, 180]°, got {}", self.yaw_max_deg),
+            ));
+        }
+        if !(self.height_max.is_finite() && self.height_max >= self.initial_height) {
+            return Err(CoreError::invalid(
+                format!("{key}.height_max"),
+                format!(
+                    "must be finite and ≥ initial_height {}, got {}",
+                    self.initial_height, self.height_max
+                ),
+            ));
+        }
+        self.schedule.validate("curriculum.target.schedule")
+    }
+
+    fn yaw_phases(&self) -> usize {
+        phases_between(0.0, self.yaw_max_deg, self.yaw_step_deg)
+    }
+
+    fn height_phases(&self) -> usize {
+        phases_between(self.initial_height, self.height_max, self.height_step)
+    }
+}
+
+/// The target curriculum: owns [`TaskParams::target_yaw_max`],
+/// [`TaskParams::target_height_min`] and [`TaskParams::target_height_max`].
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct TargetCurriculum {
+    settings: TargetSettings,
+    progress: Progress,
+}
+
+impl TargetCurriculum {
+    /// Validates the settings; started at zero statistics.
+    pub fn new(settings: TargetSettings) -> Result<Self> {
+        settings.validate()?;
+        Ok(Self {
+            settings,
+            progress: Progress::started_at_zero(),
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &TargetSettings {
+        &self.settings
+    }
+
+    /// (yaw range max, rad; height range max, m) at `stage`: yaw phases first, then height.
+    fn ranges_at(&self, stage: usize) -> (f64, f64) {
+        let s = &self.settings;
+        let (ny, nh) = (s.yaw_phases(), s.height_phases());
+        let yaw_deg = stepped(0.0, s.yaw_max_deg, s.yaw_step_deg, stage.min(ny), ny);
+        // deg / 180 first: 90° gives exactly 0.5 · π = FRAC_PI_2.
+        let yaw = yaw_deg / 180.0 * PI;
+        let height = stepped(
+            s.initial_height,
+            s.height_max,
+            s.height_step,
+            stage.saturating_sub(ny),
+            nh,
+        );
+        (yaw, height)
+    }
+
+    /// (yaw range max, rad; height range max, m) now.
+    pub fn ranges(&self) -> (f64, f64) {
+        if self.settings.enabled {
+            self.ranges_at(self.progress.stage)
+        } else {
+            self.ranges_at(self.num_stages() - 1)
+        }
+    }
+}
+
+impl Curriculum for TargetCurriculum {
+    fn name(&self) -> &'static str {
+        "target"
+    }
+    fn enabled(&self) -> bool {
+        self.settings.enabled
+    }
+    fn stage(&self) -> usize {
+        self.progress.stage
+    }
+    fn num_stages(&self) -> usize {
+        1 + self.settings.yaw_phases() + self.settings.height_phases()
+    }
+    fn is_started(&self) -> bool {
+        self.progress.origin.is_some()
+    }
+    fn start(&mut self, at: &TrainingStats) {
+        self.progress.start(at);
+    }
+    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
+        let last = self.num_stages() - 1;
+        if !self.settings.enabled
+            || !self
+                .progress
+                .phase_due(&self.settings.schedule, last, stats)
+        {
+            return None;
+        }
+        let stage = self.progress.stage;
+        let (y0, h0) = self.ranges_at(stage);
+        let (y1, h1) = self.ranges_at(stage + 1);
+        let change = if y1 != y0 {
+            format!("yaw max {:.0}° → {:.0}°", y0 * DEG, y1 * DEG)
+        } else {
+            format!("height max {h0:.2} → {h1:.2} m")
+        };
+        Some(self.progress.advance(self.name(), stats, change))
+    }
+    fn apply(&self, params: &mut TaskParams) {
+        let (yaw, height) = self.ranges();
+        params.target_yaw_max = yaw;
+        params.target_height_min = self.settings.initial_height;
+        params.target_height_max = height;
+    }
+    fn describe(&self) -> String {
+        let (yaw, height) = self.ranges();
+        describe_line(
+            self,
+            format!(
+                "yaw ≤ {:.0}°, h ∈ [{:.2}, {height:.2}] m",
+                yaw * DEG,
+                self.settings.initial_height
+            ),
+        )
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Initialization
+// ---------------------------------------------------------------------------------------------
+
+/// Settings of the initialization curriculum (§IV-C): Robot J's initial height 1.0 → 0.77 m and
+/// orientation upright → prone over 15 linear phases.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct InitializationSettings {
+    /// Switched on. Off: the stacked start (0.77 m, prone) throughout, as in the paper's
+    /// "w/o initialization curriculum" ablation.
+    pub enabled: bool,
+    /// Initial height at stage 0, m (a free-fall gap above Robot L).
+    pub height_start: f64,
+    /// Initial height at the last stage, m (resting on Robot L).
+    pub height_end: f64,
+    /// Number of linear interpolation phases (15).
+    pub phases: usize,
+    /// When phases advance. The paper is silent; default 25k successes per phase, the target
+    /// curriculum's number.
+    pub schedule: PhaseSchedule,
+}
+
+impl Default for InitializationSettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            height_start: 1.0,
+            height_end: 0.77,
+            phases: 15,
+            schedule: PhaseSchedule::default(),
+        }
+    }
+}
+
+impl InitializationSettings {
+    /// Checks it (keys `curriculum.initialization.*`).
+    pub fn validate(&self) -> Result<()> {
+        let key = "curriculum.initialization";
+        check_finite_pos(key, "height_start", self.height_start)?;
+        check_finite_pos(key, "height_end", self.height_end)?;
+        if self.phases == 0 {
+            return Err(CoreError::invalid(format!("{key}.phases"), "must be ≥ 1"));
+        }
+        self.schedule.validate("curriculum.initialization.schedule")
+    }
+}
+
+/// The initialization curriculum: owns [`TaskParams::init_height`] and
+/// [`TaskParams::init_orientation`].
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct InitializationCurriculum {
+    settings: InitializationSettings,
+    progress: Progress,
+}
+
+impl InitializationCurriculum {
+    /// Validates the settings; started at zero statistics.
+    pub fn new(settings: InitializationSettings) -> Result<Self> {
+        settings.validate()?;
+        Ok(Self {
+            settings,
+            progress: Progress::started_at_zero(),
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &InitializationSettings {
+        &self.settings
+    }
+
+    /// (initial height, m; orientation interpolation, 0 upright … 1 prone) now.
+    pub fn pose(&self) -> (f64, f64) {
+        let s = &self.settings;
+        let k = if s.enabled {
+            self.progress.stage
+        } else {
+            s.phases
+        };
+        let t = k as f64 / s.phases as f64;
+        (lerp(s.height_start, s.height_end, t), t)
+    }
+}
+
+impl Curriculum for InitializationCurriculum {
+    fn name(&self) -> &'static str {
+        "initialization"
+    }
+    fn enabled(&self) -> bool {
+        self.settings.enabled
+    }
+    fn stage(&self) -> usize {
+        self.progress.stage
+    }
+    fn num_stages(&self) -> usize {
+        self.settings.phases + 1
+    }
+    fn is_started(&self) -> bool {
+        self.progress.origin.is_some()
+    }
+    fn start(&mut self, at: &TrainingStats) {
+        self.progress.start(at);
+    }
+    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
+        let s = &self.settings;
+        if !s.enabled || !self.progress.phase_due(&s.schedule, s.phases, stats) {
+            return None;
+        }
+        let (h0, o0) = self.pose();
+        let t1 = (self.progress.stage + 1) as f64 / s.phases as f64;
+        let h1 = lerp(s.height_start, s.height_end, t1);
+        let change = format!("height {h0:.3} → {h1:.3} m, orientation {o0:.3} → {t1:.3}");
+        Some(self.progress.advance(self.name(), stats, change))
+    }
+    fn apply(&self, params: &mut TaskParams) {
+        let (h, o) = self.pose();
+        params.init_height = h;
+        params.init_orientation = o;
+    }
+    fn describe(&self) -> String {
+        let (h, o) = self.pose();
+        describe_line(self, format!("h₀ {h:.3} m, prone {:.0}%", o * 100.0))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Delay
+// ---------------------------------------------------------------------------------------------
+
+/// Settings of the delay curriculum (§IV-D): the settling delay grows from 0 s to U[1.0, 1.6] s.
+/// The range is ramped linearly, both ends at once: after phase k of n it is
+/// [k/n · 1.0, k/n · 1.6] s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct DelaySettings {
+    /// Switched on. Off: the final range throughout.
+    pub enabled: bool,
+    /// Final lower end of the delay range, s.
+    pub final_min: f64,
+    /// Final upper end of the delay range, s.
+    pub final_max: f64,
+    /// Number of ramp phases. The paper is silent; default 10 (0.1 s / 0.16 s per phase).
+    pub phases: usize,
+    /// When phases advance; default 25k successes per phase (the paper is silent).
+    pub schedule: PhaseSchedule,
+}
+
+impl Default for DelaySettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            final_min: 1.0,
+            final_max: 1.6,
+            phases: 10,
+            schedule: PhaseSchedule::default(),
+        }
+    }
+}
+
+impl DelaySettings {
+    /// Checks it (keys `curriculum.delay.*`).
+    pub fn validate(&self) -> Result<()> {
+        let key = "curriculum.delay";
+        check_finite_nonneg(key, "final_min", self.final_min)?;
+        check_finite_nonneg(key, "final_max", self.final_max)?;
+        if self.final_min > self.final_max {
+            return Err(CoreError::invalid(
+                format!("{key}.final_min"),
+                format!(
+                    "must be ≤ final_max {}, got {}",
+                    self.final_max, self.final_min
+                ),
+            ));
+        }
+        if self.phases == 0 {
+            return Err(CoreError::invalid(format!("{key}.phases"), "must be ≥ 1"));
+        }
+        self.schedule.validate("curriculum.delay.schedule")
+    }
+}
+
+/// The delay curriculum: owns [`TaskParams::settling_delay_min`] and
+/// [`TaskParams::settling_delay_max`]; the environment samples the delay and clamps actions to
+/// zero meanwhile.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct DelayCurriculum {
+    settings: DelaySettings,
+    progress: Progress,
+}
+
+impl DelayCurriculum {
+    /// Validates the settings; started at zero statistics.
+    pub fn new(settings: DelaySettings) -> Result<Self> {
+        settings.validate()?;
+        Ok(Self {
+            settings,
+            progress: Progress::started_at_zero(),
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &DelaySettings {
+        &self.settings
+    }
+
+    fn range_at(&self, k: usize) -> (f64, f64) {
+        let s = &self.settings;
+        if k >= s.phases {
+            return (s.final_min, s.final_max);
+        }
+        let t = k as f64 / s.phases as f64;
+        (t * s.final_min, t * s.final_max)
+    }
+
+    /// The delay range now, s.
+    pub fn range(&self) -> (f64, f64) {
+        if self.settings.enabled {
+            self.range_at(self.progress.stage)
+        } else {
+            self.range_at(self.settings.phases)
+        }
+    }
+}
+
+impl Curriculum for DelayCurriculum {
+    fn name(&self) -> &'static str {
+        "delay"
+    }
+    fn enabled(&self) -> bool {
+        self.settings.enabled
+    }
+    fn stage(&self) -> usize {
+        self.progress.stage
+    }
+    fn num_stages(&self) -> usize {
+        self.settings.phases + 1
+    }
+    fn is_started(&self) -> bool {
+        self.progress.origin.is_some()
+    }
+    fn start(&mut self, at: &TrainingStats) {
+        self.progress.start(at);
+    }
+    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
+        let s = &self.settings;
+        if !s.enabled || !self.progress.phase_due(&s.schedule, s.phases, stats) {
+            return None;
+        }
+        let (a0, b0) = self.range();
+        let (a1, b1) = self.range_at(self.progress.stage + 1);
+        let change = format!("delay [{a0:.2}, {b0:.2}] → [{a1:.2}, {b1:.2}] s");
+        Some(self.progress.advance(self.name(), stats, change))
+    }
+    fn apply(&self, params: &mut TaskParams) {
+        let (a, b) = self.range();
+        params.settling_delay_min = a;
+        params.settling_delay_max = b;
+    }
+    fn describe(&self) -> String {
+        let (a, b) = self.range();
+        describe_line(self, format!("delay [{a:.2}, {b:.2}] s"))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Flip torque assist
+// ---------------------------------------------------------------------------------------------
+
+/// Settings of the flip torque-assist curriculum (§IV-D): a 120 N·m pitching torque on Robot J,
+/// decayed by 4 N·m per phase to 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct FlipSettings {
+    /// Switched on. Default off: the paper uses it only to learn the front flip, after the base
+    /// jump; see [`CurriculaSettings::flip_finetune`]. Off: 0 N·m.
+    pub enabled: bool,
+    /// Torque at stage 0, N·m.
+    pub initial_torque: f64,
+    /// Decrease per phase, N·m.
+    pub step: f64,
+    /// When phases advance; default 25k successes per phase (the paper is silent).
+    pub schedule: PhaseSchedule,
+}
+
+impl Default for FlipSettings {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            initial_torque: 120.0,
+            step: 4.0,
+            schedule: PhaseSchedule::default(),
+        }
+    }
+}
+
+impl FlipSettings {
+    /// Checks it (keys `curriculum.flip.*`).
+    pub fn validate(&self) -> Result<()> {
+        let key = "curriculum.flip";
+        check_finite_nonneg(key, "initial_torque", self.initial_torque)?;
+        check_finite_pos(key, "step", self.step)?;
+        self.schedule.validate("curriculum.flip.schedule")
+    }
+
+    fn phases(&self) -> usize {
+        phases_between(0.0, self.initial_torque, self.step)
+    }
+}
+
+/// The flip torque-assist curriculum: owns [`TaskParams::flip_torque`].
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct FlipCurriculum {
+    settings: FlipSettings,
+    progress: Progress,
+}
+
+impl FlipCurriculum {
+    /// Validates the settings; started at zero statistics.
+    pub fn new(settings: FlipSettings) -> Result<Self> {
+        settings.validate()?;
+        Ok(Self {
+            settings,
+            progress: Progress::started_at_zero(),
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &FlipSettings {
+        &self.settings
+    }
+
+    fn torque_at(&self, k: usize) -> f64 {
+        let s = &self.settings;
+        stepped(s.initial_torque, 0.0, s.step, k, s.phases())
+    }
+
+    /// Assist torque now, N·m.
+    pub fn torque(&self) -> f64 {
+        if self.settings.enabled {
+            self.torque_at(self.progress.stage)
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Curriculum for FlipCurriculum {
+    fn name(&self) -> &'static str {
+        "flip"
+    }
+    fn enabled(&self) -> bool {
+        self.settings.enabled
+    }
+    fn stage(&self) -> usize {
+        self.progress.stage
+    }
+    fn num_stages(&self) -> usize {
+        self.settings.phases() + 1
+    }
+    fn is_started(&self) -> bool {
+        self.progress.origin.is_some()
+    }
+    fn start(&mut self, at: &TrainingStats) {
+        self.progress.start(at);
+    }
+    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
+        let s = &self.settings;
+        if !s.enabled || !self.progress.phase_due(&s.schedule, s.phases(), stats) {
+            return None;
+        }
+        let t0 = self.torque();
+        let t1 = self.torque_at(self.progress.stage + 1);
+        let change = format!("flip torque {t0:.1} → {t1:.1} N·m");
+        Some(self.progress.advance(self.name(), stats, change))
+    }
+    fn apply(&self, params: &mut TaskParams) {
+        params.flip_torque = self.torque();
+    }
+    fn describe(&self) -> String {
+        describe_line(self, format!("{:.1} N·m", self.torque()))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The set
+// ---------------------------------------------------------------------------------------------
+
+/// Settings of all five curricula (`[curriculum]` in a config file).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
+pub struct CurriculaSettings {
+    /// Run them one after another in the paper's order (gravity, target, initialization, delay,
+    /// flip), each starting when the previous enabled one completes; `false` runs them all from
+    /// the first update.
+    pub sequential: bool,
+    /// Gravity curriculum.
+    pub gravity: GravitySettings,
+    /// Target curriculum.
+    pub target: TargetSettings,
+    /// Initialization curriculum.
+    pub initialization: InitializationSettings,
+    /// Delay curriculum.
+    pub delay: DelaySettings,
+    /// Flip torque-assist curriculum (off by default).
+    pub flip: FlipSettings,
+}
+
+impl Default for CurriculaSettings {
+    fn default() -> Self {
+        Self {
+            sequential: true,
+            gravity: GravitySettings::default(),
+            target: TargetSettings::default(),
+            initialization: InitializationSettings::default(),
+            delay: DelaySettings::default(),
+            flip: FlipSettings::default(),
+        }
+    }
+}
+
+impl CurriculaSettings {
+    /// The front-flip fine-tune: the base curricula finished (disabled, so at their final
+    /// values) and only the torque assist running.
+    pub fn flip_finetune() -> Self {
+        let mut s = Self::default();
+        s.gravity.enabled = false;
+        s.target.enabled = false;
+        s.initialization.enabled = false;
+        s.delay.enabled = false;
+        s.flip.enabled = true;
+        s
+    }
+
+    /// Every curriculum off: the nominal task ([`TaskParams::default`]) from the start.
+    pub fn disabled() -> Self {
+        let mut s = Self::default();
+        s.gravity.enabled = false;
+        s.target.enabled = false;
+        s.initialization.enabled = false;
+        s.delay.enabled = false;
+        s.flip.enabled = false;
+        s
+    }
+
+    /// Checks every curriculum's settings.
+    pub fn validate(&self) -> Result<()> {
+        self.gravity.validate()?;
+        self.target.validate()?;
+        self.initialization.validate()?;
+        self.delay.validate()?;
+        self.flip.validate()
+    }
+}
+
+/// The five curricula, updated together. Serialise it into checkpoints.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct CurriculumSet {
+    sequential: bool,
+    gravity: GravityCurriculum,
+    target: TargetCurriculum,
+    initialization: InitializationCurriculum,
+    delay: DelayCurriculum,
+    flip: FlipCurriculum,
+}
+
+impl CurriculumSet {
+    /// Validates the settings. Sequential: the first enabled curriculum starts at zero
+    /// statistics, the others wait; otherwise all start at zero.
+    pub fn new(settings: CurriculaSettings) -> Result<Self> {
+        settings.validate()?;
+        let mut set = Self {
+            sequential: settings.sequential,
+            gravity: GravityCurriculum::new(settings.gravity)?,
+            target: TargetCurriculum::new(settings.target)?,
+            initialization: InitializationCurriculum::new(settings.initialization)?,
+            delay: DelayCurriculum::new(settings.delay)?,
+            flip: FlipCurriculum::new(settings.flip)?,
+        };
+        if set.sequential {
+            let mut first = true;
+            for c in set.progresses_mut() {
+                if c.0 && first {
+                    first = false;
+                } else {
+                    *c.1 = Progress::waiting();
+                }
+            }
+        }
+        Ok(set)
+    }
+
+    fn progresses_mut(&mut self) -> [(bool, &mut Progress); 5] {
+        [
+            (self.gravity.settings.enabled, &mut self.gravity.progress),
+            (self.target.settings.enabled, &mut self.target.progress),
+            (
+                self.initialization.settings.enabled,
+                &mut self.initialization.progress,
+            ),
+            (self.delay.settings.enabled, &mut self.delay.progress),
+            (self.flip.settings.enabled, &mut self.flip.progress),
+        ]
+    }
+
+    /// Re-checks the settings inside, e.g. after loading a checkpoint (deserialising does not
+    /// validate).
+    pub fn validate(&self) -> Result<()> {
+        self.gravity.settings.validate()?;
+        self.target.settings.validate()?;
+        self.initialization.settings.validate()?;
+        self.delay.settings.validate()?;
+        self.flip.settings.validate()
+    }
+
+    /// The curricula in order.
+    pub fn curricula(&self) -> [&dyn Curriculum; 5] {
+        [
+            &self.gravity,
+            &self.target,
+            &self.initialization,
+            &self.delay,
+            &self.flip,
+        ]
+    }
+
+    fn curricula_mut(&mut self) -> [&mut dyn Curriculum; 5] {
+        [
+            &mut self.gravity,
+            &mut self.target,
+            &mut self.initialization,
+            &mut self.delay,
+            &mut self.flip,
+        ]
+    }
+
+    /// Gravity curriculum.
+    pub fn gravity(&self) -> &GravityCurriculum {
+        &self.gravity
+    }
+    /// Target curriculum.
+    pub fn target(&self) -> &TargetCurriculum {
+        &self.target
+    }
+    /// Initialization curriculum.
+    pub fn initialization(&self) -> &InitializationCurriculum {
+        &self.initialization
+    }
+    /// Delay curriculum.
+    pub fn delay(&self) -> &DelayCurriculum {
+        &self.delay
+    }
+    /// Flip torque-assist curriculum.
+    pub fn flip(&self) -> &FlipCurriculum {
+        &self.flip
+    }
+
+    /// Updates the curricula in order and returns their transitions (at most one each; in
+    /// sequential mode at most one in all, except where a curriculum completes and the next
+    /// one's first threshold is 0). In sequential mode a curriculum starts, with thresholds
+    /// measured from `stats`, in the update where the previous enabled one completes.
+    pub fn update(&mut self, stats: &TrainingStats) -> Vec<Transition> {
+        let sequential = self.sequential;
+        let mut out = Vec::new();
+        for c in self.curricula_mut() {
+            if !c.enabled() {
+                continue;
+            }
+            if !c.is_started() {
+                c.start(stats);
+            }
+            if let Some(t) = c.update(stats) {
+                out.push(t);
+            }
+            if sequential && !c.is_complete() {
+                break;
+            }
+        }
+        out
+    }
+
+    /// Writes every curriculum's parameters.
+    pub fn apply(&self, params: &mut TaskParams) {
+        for c in self.curricula() {
+            c.apply(params);
+        }
+    }
+
+    /// The task parameters now.
+    pub fn params(&self) -> TaskParams {
+        let mut p = TaskParams::default();
+        self.apply(&mut p);
+        p
+    }
+
+    /// Whether every curriculum is complete (or disabled).
+    pub fn is_complete(&self) -> bool {
+        self.curricula().iter().all(|c| c.is_complete())
+    }
+
+    /// Stages passed over all enabled curricula, for one progress bar.
+    pub fn stage(&self) -> usize {
+        self.curricula()
+            .iter()
+            .filter(|c| c.enabled())
+            .map(|c| c.stage())
+            .sum()
+    }
+
+    /// Stage advances over all enabled curricula until complete (the bar's length).
+    pub fn num_stages(&self) -> usize {
+        self.curricula()
+            .iter()
+            .filter(|c| c.enabled())
+            .map(|c| c.num_stages() - 1)
+            .sum()
+    }
+
+    /// One line per curriculum, joined by `"; "`.
+    pub fn describe(&self) -> String {
+        let parts: Vec<String> = self.curricula().iter().map(|c| c.describe()).collect();
+        parts.join("; ")
+    }
+}
