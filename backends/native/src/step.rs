@@ -292,7 +292,14 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         }
     }
     if ws.a.nrows() != m_rows {
-        ws.a = DMatrix::zeros(m_rows, m_rows);
+        // Reshape in place: the column-major buffer keeps its capacity, so a changing
+        // contact count does not allocate once the largest problem has been seen.
+        let mut buf: Vec<f64> = core::mem::replace(&mut ws.a, DMatrix::zeros(0, 0))
+            .data
+            .into();
+        buf.clear();
+        buf.resize(m_rows * m_rows, 0.0);
+        ws.a = DMatrix::from_vec(m_rows, m_rows, buf);
     }
     for i in 0..m_rows {
         let (ia, ib) = ws.row_robots[i];
