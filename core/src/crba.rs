@@ -17,8 +17,9 @@ use nalgebra::DMatrix;
 use crate::data::Data;
 use crate::error::{check_len, Result};
 use crate::kinematics::local_positions;
-use crate::model::{JointKind, Model, NO_DOF};
+use crate::model::{Joint, JointKind, Model, NO_DOF};
 use crate::rnea::{local_subspace, subspace_dot};
+use crate::spatial::{Force, SpatialInertia, Vec3};
 
 /// Joint-space mass matrix `M(q)` (full symmetric, armature included).
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>> {
@@ -27,7 +28,8 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
     local_positions(model, data, q);
     let nj = model.njoints();
     let nv = model.nv;
-    for i in 1..nj {
+    // In the order the sweep below reads them: the first read was stored longest ago.
+    for i in (1..nj).rev() {
         data.inertia_crb[i] = model.bodies[i].inertia_joint;
     }
     // Column-major nv × nv; entries off the ancestor chains stay zero from `Data::new`.
@@ -36,10 +38,16 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
         m[r + c * nv] = x;
         m[c + r * nv] = x;
     };
-    // Children come after parents, so a reverse sweep finds each composite complete.
+    // Children come after parents, so a reverse sweep finds each composite complete. A
+    // child's contribution to parent `i − 1` (the next body visited; most of a limb chain)
+    // stays in registers: adding it into `inertia_crb` and loading it straight back stalls
+    // (scalar stores, vector loads: no store forwarding).
+    let mut carry = SpatialInertia::ZERO;
     for i in (1..nj).rev() {
         let j = &model.joints[i];
-        let y = data.inertia_crb[i];
+        let y = data.inertia_crb[i] + carry;
+        data.inertia_crb[i] = y;
+        carry = SpatialInertia::ZERO;
         if j.kind == JointKind::FreeFlyer {
             // The free-flyer's S is the identity in the base frame: its block is I_c itself.
             let block = y.to_matrix();
@@ -50,7 +58,7 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
             }
         } else {
             let col = j.idx_v;
-            let mut f = y.mul_motion(&local_subspace(j));
+            let mut f = inertia_column(j, &y);
             set(col, col, subspace_dot(j, &f) + j.armature);
             let mut child = i;
             loop {
@@ -75,10 +83,36 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
         }
         if j.parent != 0 {
             let yp = y.transformed_kind(j.rotation_kind, &data.x_parent_joint[i]);
-            data.inertia_crb[j.parent] += yp;
+            if j.parent == i - 1 {
+                carry = yp;
+            } else {
+                data.inertia_crb[j.parent] += yp;
+            }
         }
     }
     Ok(&data.mass_matrix)
+}
+
+/// `F = I S` for a 1-dof joint: for `S = σ (0, e_k)` it is `σ (e_k × h, I_o e_k)`, a
+/// column read with no products (the general `mul_motion` costs 24).
+#[inline(always)]
+fn inertia_column(j: &Joint, y: &SpatialInertia) -> Force {
+    #[inline(always)]
+    fn axis<const K: usize>(y: &SpatialInertia, sign: f64) -> Force {
+        let (i, l) = ((K + 1) % 3, (K + 2) % 3);
+        // e_K × h: component i is −h_l, component l is h_i.
+        let mut linear = Vec3::zeros();
+        linear[i] = -sign * y.h[l];
+        linear[l] = sign * y.h[i];
+        let c = y.inertia_origin.column(K);
+        Force::new(linear, Vec3::new(sign * c[0], sign * c[1], sign * c[2]))
+    }
+    match (j.kind, j.axis_coordinate) {
+        (JointKind::Revolute | JointKind::Continuous, Some((0, sign))) => axis::<0>(y, sign),
+        (JointKind::Revolute | JointKind::Continuous, Some((1, sign))) => axis::<1>(y, sign),
+        (JointKind::Revolute | JointKind::Continuous, Some((_, sign))) => axis::<2>(y, sign),
+        _ => y.mul_motion(&local_subspace(j)),
+    }
 }
 
 /// Factorises `data.mass_matrix` into `data.mass_factor = Lᵀ D L` (call after [`crba`]).
@@ -188,12 +222,18 @@ fn factorize_floating(nv: usize, start: &[usize], anc: &[usize], h: &mut [f64]) 
                 *h.get_unchecked_mut(k + i * nv) = a;
             }
         }
+        // The full square (not the triangle): 18 packed products instead of 21 scalar.
+        let mut a = [0.0f64; 6];
         for b in 0..6 {
-            let a = u[b] * inv_hkk;
-            for c in 0..=b {
-                acc[b][c] += a * u[c];
+            a[b] = u[b] * inv_hkk;
+        }
+        for (row, ab) in acc.iter_mut().zip(a) {
+            for (x, uc) in row.iter_mut().zip(u) {
+                *x += ab * uc;
             }
-            unsafe { *h.get_unchecked_mut(k + b * nv) = a };
+        }
+        for (b, ab) in a.iter().enumerate() {
+            unsafe { *h.get_unchecked_mut(k + b * nv) = *ab };
         }
     }
     // The base block: B − acc, then its own Lᵀ D L (dof k's ancestors are k − 1, …, 0).

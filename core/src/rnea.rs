@@ -57,24 +57,14 @@ fn cross_axis<const K: usize>(a: &Vec3, w: f64) -> Vec3 {
     out
 }
 
-/// `m × (S q̇)` for a revolute joint with `S = (0, e_k)` and `w = σ q̇`.
+/// A revolute joint about `σ e_K` with `w = σ q̇`, `wd = σ q̈`: `v += S q̇`,
+/// `a += v × (S q̇) + S q̈`.
 #[inline(always)]
-fn bias_axis(k: usize, m: &Motion, w: f64) -> Motion {
-    // Direct calls, not a function pointer: each arm inlines.
-    match k {
-        0 => Motion::new(
-            cross_axis::<0>(&m.linear, w),
-            cross_axis::<0>(&m.angular, w),
-        ),
-        1 => Motion::new(
-            cross_axis::<1>(&m.linear, w),
-            cross_axis::<1>(&m.angular, w),
-        ),
-        _ => Motion::new(
-            cross_axis::<2>(&m.linear, w),
-            cross_axis::<2>(&m.angular, w),
-        ),
-    }
+fn revolute_axis<const K: usize>(vi: &mut Motion, ai: &mut Motion, w: f64, wd: f64) {
+    vi.angular[K] += w;
+    ai.linear += cross_axis::<K>(&vi.linear, w);
+    ai.angular += cross_axis::<K>(&vi.angular, w);
+    ai.angular[K] += wd;
 }
 
 /// The local motion subspace column of a 1-dof joint.
@@ -89,9 +79,17 @@ pub(crate) fn local_subspace(j: &Joint) -> Motion {
 /// `Sᵀ f` of a 1-dof joint.
 #[inline(always)]
 pub(crate) fn subspace_dot(j: &Joint, f: &Force) -> f64 {
+    // Constant indices (a runtime index would make a register-held `f` go through memory).
+    let pick = |x: &Vec3, k: usize| match k {
+        0 => x[0],
+        1 => x[1],
+        _ => x[2],
+    };
     match (j.kind, j.axis_coordinate) {
-        (JointKind::Revolute | JointKind::Continuous, Some((k, sign))) => sign * f.angular[k],
-        (JointKind::Prismatic, Some((k, sign))) => sign * f.linear[k],
+        (JointKind::Revolute | JointKind::Continuous, Some((k, sign))) => {
+            sign * pick(&f.angular, k)
+        }
+        (JointKind::Prismatic, Some((k, sign))) => sign * pick(&f.linear, k),
         _ => local_subspace(j).dot(f),
     }
 }
@@ -122,6 +120,14 @@ fn rnea_impl<'d>(
     data.v[0] = Motion::ZERO;
     data.a[0] = Motion::new(-data.gravity, Vec3::zeros());
     let first = model.first_joint_index();
+    // The root body (the base, or the universe for a fixed base) stays in registers: every
+    // limb's first joint reads its motion and adds its force to it.
+    let root = first - 1;
+    let (mut v_root, mut a_root, mut f_root) = (
+        Motion::ZERO,
+        Motion::new(-data.gravity, Vec3::zeros()),
+        Force::ZERO,
+    );
     if model.is_floating() {
         // The base's local twist basis is the identity (v is in the base frame) and moves
         // with the base, so its bias v × (S v) = v × v vanishes.
@@ -138,22 +144,38 @@ fn rnea_impl<'d>(
         }
         data.v[1] = vi;
         data.a[1] = ai;
-        data.f[1] = f;
+        (v_root, a_root, f_root) = (vi, ai, f);
     }
+    // The previous body's (v, a) stays in registers for its child `i` when `λ(i) = i − 1`
+    // (most joints of a limb chain): reading it back from `data.v` right after storing it
+    // stalls (the stores are scalar, the loads vector: no store forwarding).
+    let (mut v_prev, mut a_prev) = (v_root, a_root);
     for i in first..nj {
         let j = &model.joints[i];
         let kind = j.rotation_kind;
         let k = j.idx_v;
         let x = data.x_parent_joint[i];
-        let mut vi = x.act_inv_motion_kind(kind, &data.v[j.parent]);
-        let mut ai = x.act_inv_motion_kind(kind, &data.a[j.parent]);
+        let (vp, ap) = if j.parent == i - 1 {
+            (v_prev, a_prev)
+        } else if j.parent == root {
+            (v_root, a_root)
+        } else {
+            (data.v[j.parent], data.a[j.parent])
+        };
+        let mut vi = x.act_inv_motion_kind(kind, &vp);
+        let mut ai = x.act_inv_motion_kind(kind, &ap);
         let qdd = a.map_or(0.0, |a| a[k]);
         match (j.kind, j.axis_coordinate) {
             (JointKind::Revolute | JointKind::Continuous, Some((axis, sign))) => {
+                // Compile-time axis indices: a runtime `vi.angular[axis] += w` goes through
+                // the stack and stalls the following vector load (failed store forwarding).
                 let w = sign * v[k];
-                vi.angular[axis] += w;
-                ai += bias_axis(axis, &vi, w);
-                ai.angular[axis] += sign * qdd;
+                let wd = sign * qdd;
+                match axis {
+                    0 => revolute_axis::<0>(&mut vi, &mut ai, w, wd),
+                    1 => revolute_axis::<1>(&mut vi, &mut ai, w, wd),
+                    _ => revolute_axis::<2>(&mut vi, &mut ai, w, wd),
+                }
             }
             _ => {
                 let s = local_subspace(j);
@@ -170,20 +192,32 @@ fn rnea_impl<'d>(
         data.v[i] = vi;
         data.a[i] = ai;
         data.f[i] = f;
+        (v_prev, a_prev) = (vi, ai);
     }
+    // As above, the force for parent `i − 1` (the next body visited) stays in registers.
+    let mut f_carry = Force::ZERO;
     for i in (first..nj).rev() {
         let j = &model.joints[i];
-        let f = data.f[i];
+        let f = data.f[i] + f_carry;
+        data.f[i] = f;
+        f_carry = Force::ZERO;
         let armature = a.map_or(0.0, |a| j.armature * a[j.idx_v]);
         data.tau[j.idx_v] = subspace_dot(j, &f) + armature;
         if j.parent != 0 {
             let fp = data.x_parent_joint[i].act_force_kind(j.rotation_kind, &f);
-            data.f[j.parent] += fp;
+            if j.parent == root {
+                f_root += fp;
+            } else if j.parent == i - 1 {
+                f_carry = fp;
+            } else {
+                data.f[j.parent] += fp;
+            }
         }
     }
     if model.is_floating() {
         // S of the free-flyer is the identity in the base frame: τ_base = f_base.
-        let f = &data.f[1];
+        data.f[1] = f_root;
+        let f = &f_root;
         for r in 0..3 {
             data.tau[r] = f.linear[r];
             data.tau[r + 3] = f.angular[r];
