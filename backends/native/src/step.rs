@@ -134,9 +134,8 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         for k in 0..6 {
             rhs[k] = r.data.s_world[k].dot(&wrench) - rhs[k];
         }
-        for (k, j) in m.joints.iter().enumerate().skip(2) {
+        for j in m.joints.iter().skip(2) {
             let d = j.idx_v;
-            let _ = k;
             rhs[d] = r.tau[d - 6] - j.damping * r.v[d] - rhs[d];
         }
         solve_mass_matrix(m, &r.data, rhs)?;

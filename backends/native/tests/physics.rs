@@ -129,19 +129,17 @@ fn incline(theta: f64, mu_static: f64, mu_dynamic: f64) -> (f64, f64) {
     let mut sim = NativeBackend::new(&scene).unwrap();
     sim.step(DT).unwrap();
     let x0 = sim.q(0)[0];
-    let (mut t, mut x_half, mut v_half) = (0.0, 0.0, 0.0);
+    let (mut t, mut v_half) = (0.0, 0.0);
     while t < 2.0 - 1e-9 {
         sim.step(DT).unwrap();
         t += DT;
         if (t - 1.0).abs() < 1e-9 {
-            x_half = sim.q(0)[0];
             v_half = sim.v(0)[0];
         }
     }
     // Acceleration from the velocity gain over the second second (base frame = world here,
     // the box does not rotate).
     let accel = sim.v(0)[0] - v_half;
-    let _ = x_half;
     (sim.q(0)[0] - x0, accel)
 }
 
