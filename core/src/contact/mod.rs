@@ -1,5 +1,5 @@
 //! Contact: narrow and broad phase ([`geometry`]), the convex contact problem and its solvers
-//! ([`solver`]; [`clarabel`] as the std-side reference).
+//! ([`solver`]; `clarabel` as the std-side reference, feature `clarabel`).
 //!
 //! The contact problem of one time step (DESIGN.md, "native time-stepper"): impulses `λ`
 //! minimise `½ λᵀ (A + diag(r)) λ + bᵀ λ` subject to each contact's `λ` lying in its Coulomb

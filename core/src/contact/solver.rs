@@ -1015,7 +1015,7 @@ impl Rays {
 ///
 /// Interior (the unconstrained minimiser `−G⁻¹g` is in the cone), apex (`g` in the dual cone
 /// `μ‖g_t‖ ≤ g_n`), or else on the boundary: there the solution is `ρ w(θ)` with θ minimising
-/// the smooth periodic `F(θ)` of [`Rays`]. Newton from the hint; the result is accepted when
+/// the smooth periodic `F(θ)` of `Rays`. Newton from the hint; the result is accepted when
 /// it satisfies the KKT conditions (the gradient `y = Gx + g` points into the cone at x, a
 /// certificate of global optimality of this convex problem). Otherwise `F` is sampled at 48
 /// angles and Newton runs from each sampled local minimum; the lowest `F` wins (the global

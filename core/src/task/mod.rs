@@ -1,4 +1,14 @@
-//! The Co-jump task (paper §III–IV): reward shaping, and — as they land — observations,
-//! phases, success and the scene of one episode.
+//! The Co-jump task (paper §III–IV), per step and per robot:
+//!
+//! - [`observation`]: `o_t^i ∈ R^52`, the critic state `s_t ∈ R^107`, the command and its
+//!   ballistic derivation from the target;
+//! - [`phase`]: Initial → Flight → Landing from foot contacts, with takeoff/touchdown events;
+//! - [`success`]: standard and flip success of Robot J, termination checks;
+//! - [`reward`]: every term of the reward table, weighted per robot;
+//! - [`tolerance`]: dm_control's `f_tol`.
 
+pub mod observation;
+pub mod phase;
+pub mod reward;
+pub mod success;
 pub mod tolerance;

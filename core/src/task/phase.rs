@@ -1,0 +1,83 @@
+//! The jump phases of one robot (paper §III-C, after Atanassov et al. 2025): Initial → Flight →
+//! Landing, driven by foot contacts.
+//!
+//! `feet in contact ⇒ phase, event`: Initial until all four feet have left contact (takeoff),
+//! then Flight until the first foot touches anything again (touchdown), then Landing for the
+//! rest of the episode. The paper's Landing phase is "all limbs re-establish contact"; the
+//! first contact is taken as the event because that is when the impact starts and the
+//! touchdown success is judged. A bounce after touchdown does not re-enter Flight: the phase
+//! machine is one jump per episode.
+
+use crate::spatial::Vec3;
+
+/// A foot is in contact when the norm of its contact force exceeds this, N (rejects solver
+/// noise and grazing contacts).
+pub const CONTACT_FORCE_THRESHOLD: f64 = 1.0;
+
+/// Whether each foot (canonical order FL, FR, RL, RR) is in contact: `‖f‖ > 1 N`.
+pub fn feet_in_contact(feet_forces: &[Vec3; 4]) -> [bool; 4] {
+    core::array::from_fn(|i| feet_forces[i].norm() > CONTACT_FORCE_THRESHOLD)
+}
+
+/// The phase of one robot's jump.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Phase {
+    /// On the ground (or on Robot L), crouching before takeoff.
+    #[default]
+    Initial,
+    /// All four feet off contact.
+    Flight,
+    /// After the first foot contact that ended the flight.
+    Landing,
+}
+
+/// What changed at this update.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PhaseEvent {
+    /// Nothing.
+    None,
+    /// Initial → Flight: all four feet left contact.
+    Takeoff,
+    /// Flight → Landing: the first foot contact after the flight.
+    Touchdown,
+}
+
+/// The per-robot phase state machine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PhaseTracker {
+    phase: Phase,
+}
+
+impl PhaseTracker {
+    /// A tracker in [`Phase::Initial`].
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Back to [`Phase::Initial`] (episode reset).
+    pub fn reset(&mut self) {
+        self.phase = Phase::Initial;
+    }
+
+    /// The current phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// Advances with this step's foot contacts (canonical order).
+    pub fn update(&mut self, feet_in_contact: [bool; 4]) -> PhaseEvent {
+        let any = feet_in_contact.iter().any(|&c| c);
+        match self.phase {
+            Phase::Initial if !any => {
+                self.phase = Phase::Flight;
+                PhaseEvent::Takeoff
+            }
+            Phase::Flight if any => {
+                self.phase = Phase::Landing;
+                PhaseEvent::Touchdown
+            }
+            _ => PhaseEvent::None,
+        }
+    }
+}
