@@ -5,8 +5,10 @@
 //! - [`phase`]: Initial → Flight → Landing from foot contacts, with takeoff/touchdown events;
 //! - [`success`]: standard and flip success of Robot J, termination checks;
 //! - [`reward`]: every term of the reward table, weighted per robot;
-//! - [`tolerance`]: dm_control's `f_tol`.
+//! - [`tolerance`]: dm_control's `f_tol`;
+//! - [`env`]: the single-scene episode (reset, step) over a physics backend.
 
+pub mod env;
 pub mod observation;
 pub mod phase;
 pub mod reward;

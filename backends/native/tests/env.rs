@@ -1,0 +1,288 @@
+//! The Co-jump episode environment on the native backend: reset layout, standing still under
+//! zero actions, determinism, a scripted open-loop jump through the phases, bad actions.
+
+use cojump_core::curriculum::TaskParams;
+use cojump_core::scenes::{JUMPER, LAUNCHER};
+use cojump_core::task::env::{CojumpEnv, EnvError, EnvSettings, StepOutput};
+use cojump_core::task::observation::{ObsLayout, StateLayout, OBS_DIM};
+use cojump_core::task::phase::Phase;
+use cojump_core::Model;
+use cojump_native::NativeBackend;
+
+fn robot(name: &str) -> Model {
+    let mut m = Model::from_urdf_file(format!(
+        "{}/../../robots/{name}.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("robot file");
+    m.set_armature_all(0.01).unwrap();
+    m
+}
+
+fn make_env(settings: EnvSettings, seed: u64, env: u64) -> CojumpEnv<NativeBackend> {
+    CojumpEnv::new(
+        robot("aliengo"),
+        robot("go1"),
+        NativeBackend::new,
+        settings,
+        seed,
+        env,
+    )
+    .unwrap()
+}
+
+fn finite(x: &[f32]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
+fn check_obs_layout(o: &[f32; OBS_DIM]) {
+    assert!(finite(o), "non-finite observation {o:?}");
+    let g = &o[ObsLayout::PROJECTED_GRAVITY];
+    assert!(
+        g[0].abs() < 0.02 && g[1].abs() < 0.02 && (g[2] + 1.0).abs() < 1e-3,
+        "projected gravity {g:?}"
+    );
+    let size = &o[ObsLayout::TARGET_SIZE];
+    assert_eq!(&size[0..2], &[1.0, 1.0]);
+    assert!(
+        (0.8..=1.0).contains(&size[2]),
+        "platform height {}",
+        size[2]
+    );
+    let prev = &o[ObsLayout::PREV_ACTION];
+    assert!(prev.iter().all(|&a| a == 0.0));
+}
+
+#[test]
+fn reset_gives_finite_observations_of_the_right_layout() {
+    let mut env = make_env(EnvSettings::default(), 7, 0);
+    let (ol, oj, s) = env.reset(&TaskParams::default()).unwrap();
+    check_obs_layout(&ol);
+    check_obs_layout(&oj);
+    assert!(finite(&s));
+    assert_eq!(&s[StateLayout::OBS_LAUNCHER], &ol[..]);
+    assert_eq!(&s[StateLayout::OBS_JUMPER], &oj[..]);
+    // Robot J is above Robot L.
+    assert!(
+        s[StateLayout::POS_DIFF][2] < -0.2,
+        "p_L − p_J {:?}",
+        &s[StateLayout::POS_DIFF]
+    );
+    // Platform 1.2 m from the launcher.
+    let t = env.target();
+    assert!(((t.position[0].powi(2) + t.position[1].powi(2)).sqrt() - 1.2).abs() < 1e-12);
+    let jc = env.command(JUMPER);
+    assert!(jc.height > t.top_height(), "apex command {jc:?}");
+    assert!(env.settle_steps() >= 50 && env.settle_steps() <= 80);
+}
+
+#[test]
+fn zero_actions_for_two_seconds_keep_both_robots_standing() {
+    let mut env = make_env(EnvSettings::default(), 3, 1);
+    let params = TaskParams {
+        settling_delay_min: 0.0,
+        settling_delay_max: 0.0,
+        ..TaskParams::default()
+    };
+    env.reset(&params).unwrap();
+    let zero = [0.0f32; 12];
+    let ql0 = env.backend().q(LAUNCHER)[2];
+    let mut out = None;
+    for i in 0..100 {
+        let o = env.step(&zero, &zero).unwrap();
+        assert!(!o.terminated && !o.truncated, "step {i} ended the episode");
+        assert!(finite(&o.state) && o.reward_l.is_finite() && o.reward_j.is_finite());
+        out = Some(o);
+    }
+    let o = out.unwrap();
+    assert_eq!(
+        env.phase(JUMPER),
+        Phase::Initial,
+        "the jumper never took off"
+    );
+    let b = env.backend();
+    use cojump_core::backend::PhysicsBackend;
+    let (ql, qj) = (b.q(LAUNCHER), b.q(JUMPER));
+    let dxy = ((qj[0] - ql[0]).powi(2) + (qj[1] - ql[1]).powi(2)).sqrt();
+    assert!(dxy < 0.1, "jumper {dxy} m off the launcher's centre");
+    assert!(
+        qj[2] - ql[2] > 0.3,
+        "jumper base {} above launcher's",
+        qj[2] - ql[2]
+    );
+    assert!(
+        (ql[2] - ql0).abs() < 0.08,
+        "launcher sagged {} m",
+        ql0 - ql[2]
+    );
+    for obs in [&o.obs_l, &o.obs_j] {
+        let g = &obs[ObsLayout::PROJECTED_GRAVITY];
+        assert!(g[2] < -0.98, "tilted: {g:?}");
+    }
+    let feet = b.contacts(JUMPER).feet;
+    assert!(feet.iter().all(|f| f.z > 5.0), "jumper feet loads {feet:?}");
+}
+
+/// The reset observation and 100 steps' observations, states and rewards, as bits.
+fn rollout(seed: u64, env_index: u64) -> Vec<Vec<u64>> {
+    let mut env = make_env(EnvSettings::default(), seed, env_index);
+    let params = TaskParams {
+        settling_delay_min: 0.1,
+        settling_delay_max: 0.3,
+        ..TaskParams::default()
+    };
+    let (ol, oj, s) = env.reset(&params).unwrap();
+    let mut out = vec![ol
+        .iter()
+        .chain(&oj)
+        .chain(&s)
+        .map(|x| u64::from(x.to_bits()))
+        .collect()];
+    for k in 0..100 {
+        let a: [f32; 12] = std::array::from_fn(|s| 0.3 * ((k * 12 + s) as f32 * 0.37).sin());
+        out.push(bits(&env.step(&a, &a).unwrap()));
+    }
+    out
+}
+
+fn bits(o: &StepOutput) -> Vec<u64> {
+    o.obs_l
+        .iter()
+        .chain(&o.obs_j)
+        .chain(&o.state)
+        .map(|x| u64::from(x.to_bits()))
+        .chain([o.reward_l.to_bits(), o.reward_j.to_bits()])
+        .collect()
+}
+
+#[test]
+fn same_seed_is_bit_identical_and_env_index_changes_it() {
+    let a = rollout(11, 4);
+    let b = rollout(11, 4);
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert_eq!(x, y, "step {k} differs");
+    }
+    let c = rollout(11, 5);
+    assert!(
+        a.iter().zip(&c).any(|(x, y)| x != y),
+        "another env index gave the same episode"
+    );
+}
+
+#[test]
+fn scripted_crouch_and_extend_jump_goes_through_the_phases() {
+    // Terminations off (an open-loop jump tumbles): the test is about the phases.
+    let settings = EnvSettings {
+        randomization: cojump_core::randomization::RandomizationSettings::disabled(),
+        success: cojump_core::task::success::SuccessSettings {
+            base_force_limit: 1e9,
+            fallen_height: -10.0,
+            ..Default::default()
+        },
+        ..EnvSettings::default()
+    };
+    let mut env = make_env(settings, 1, 0);
+    let params = TaskParams {
+        settling_delay_min: 0.0,
+        settling_delay_max: 0.0,
+        init_height: 0.0,
+        ..TaskParams::default()
+    };
+    env.reset(&params).unwrap();
+    let zero = [0.0f32; 12];
+    // Let the stack settle 0.5 s, crouch 0.5 s (ramped, so that neither robot drops away from
+    // the other), then extend at full effort for 0.2 s — the jumper's thighs and calves
+    // straighten while the launcher pushes up — and return to the default pose for landing.
+    let leg = |hip: f32, thigh: f32, calf: f32| -> [f32; 12] {
+        std::array::from_fn(|s| [hip, thigh, calf][s % 3])
+    };
+    let crouch_j = leg(0.0, 2.4, -2.4);
+    let extend_j = leg(0.0, -4.0, 6.0);
+    let crouch_l = leg(0.0, 0.8, -0.8);
+    let extend_l = leg(0.0, -0.6, 0.8);
+    let ramp = |a: [f32; 12], t: f32| -> [f32; 12] { a.map(|x| x * t) };
+    let mut phases = vec![Phase::Initial];
+    let mut takeoff_step = None;
+    let mut peak: f64 = 0.0;
+    for k in 0..250 {
+        let (al, aj) = match k {
+            0..25 => (zero, zero),
+            25..50 => {
+                let t = (k - 24) as f32 / 25.0;
+                (ramp(crouch_l, t), ramp(crouch_j, t))
+            }
+            50..60 => (extend_l, extend_j),
+            _ => (zero, zero),
+        };
+        let o = env.step(&al, &aj).unwrap();
+        assert!(finite(&o.state) && o.reward_l.is_finite() && o.reward_j.is_finite());
+        use cojump_core::backend::PhysicsBackend;
+        peak = peak.max(env.backend().q(JUMPER)[2]);
+        let p = env.phase(JUMPER);
+        if *phases.last().unwrap() != p {
+            phases.push(p);
+            if p == Phase::Flight {
+                takeoff_step = Some(k);
+            }
+        }
+        if o.terminated || o.truncated {
+            let m = o.metrics.expect("metrics on the last step");
+            assert!(m.peak_jumper_height.is_finite());
+            break;
+        }
+    }
+    eprintln!(
+        "phases {phases:?}, takeoff at step {takeoff_step:?}, peak jumper height {peak:.3} m"
+    );
+    assert_eq!(phases, [Phase::Initial, Phase::Flight, Phase::Landing]);
+    assert!(
+        takeoff_step.unwrap() >= 50,
+        "took off at step {takeoff_step:?}, before the extension"
+    );
+    assert!(peak > 1.0, "peak jumper height {peak} m");
+}
+
+#[test]
+fn non_finite_actions_are_rejected_naming_the_robot() {
+    let mut env = make_env(EnvSettings::default(), 0, 0);
+    let zero = [0.0f32; 12];
+    assert!(matches!(env.step(&zero, &zero), Err(EnvError::NotRunning)));
+    env.reset(&TaskParams::default()).unwrap();
+    let mut bad = zero;
+    bad[5] = f32::NAN;
+    match env.step(&zero, &bad) {
+        Err(
+            e @ EnvError::NonFiniteAction {
+                robot: "jumper",
+                index: 5,
+                ..
+            },
+        ) => {
+            assert!(e.to_string().contains("jumper"));
+        }
+        other => panic!("expected a jumper NaN error, got {other:?}"),
+    }
+    bad[5] = f32::INFINITY;
+    assert!(matches!(
+        env.step(&bad, &zero),
+        Err(EnvError::NonFiniteAction {
+            robot: "launcher",
+            ..
+        })
+    ));
+    assert_eq!(env.step_count(), 0, "nothing was stepped");
+    assert!(env.step(&zero, &zero).is_ok());
+}
+
+#[test]
+fn default_settings_validate_and_bad_ones_do_not() {
+    let s = EnvSettings::default();
+    s.validate().unwrap();
+    assert_eq!(s.substeps, 4);
+    assert_eq!(s.policy_dt(), 0.02);
+    let bad = EnvSettings {
+        substeps: 0,
+        ..EnvSettings::default()
+    };
+    assert!(bad.validate().is_err());
+}
