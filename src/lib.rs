@@ -10,6 +10,8 @@ pub use cojump_core as core;
 
 pub mod cli;
 pub mod robots;
+#[cfg(feature = "native")]
+pub mod vec_env;
 
 #[cfg(feature = "native")]
 pub use cojump_native as native;

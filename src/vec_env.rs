@@ -1,0 +1,443 @@
+//! A vectorised Co-jump environment: `N` independent [`CojumpEnv`]s on the native backend,
+//! stepped in parallel on a rayon thread pool owned by the [`VecEnv`].
+//!
+//! * **Seeding.** Env `i` is built with the caller's seed and `env_index = i`, so every env has
+//!   its own per-episode RNG stream (`EpisodeRng::new(seed, i, episode)`). Each env only ever
+//!   touches its own state, so the results do not depend on the thread count or on the
+//!   scheduling: the same seed gives bit-identical batches for 1, 2 or any number of threads.
+//! * **Auto-reset** (gymnasium's "same-step" autoreset, as in skrl / SB3 `VecEnv`). When the
+//!   step of env `i` ends its episode (`terminated[i] || truncated[i]`), env `i` is reset with
+//!   the current [`TaskParams`] right after that step, inside the same [`VecEnv::step`] call.
+//!   For such an env the [`BatchOutput`] holds:
+//!   - `obs_l[i]`, `obs_j[i]`, `state[i]`: the **new** episode's first observations (what
+//!     [`CojumpEnv::reset`] returned), i.e. what the policy acts on next;
+//!   - `reward_l[i]`, `reward_j[i]`, `terminated[i]`, `truncated[i]`, `success[i]`,
+//!     `metrics[i]` (`Some`): those of the **finished** episode's last step;
+//!   - `final_obs_l[i]`, `final_obs_j[i]`, `final_state[i]`: the finished episode's last
+//!     observations (for bootstrapping a truncated episode's value), `None` when not done.
+//!
+//!   An env whose episode did not end has `metrics[i] = None` and `final_*[i] = None`.
+//! * **Errors** name the env ([`VecEnvError::Env`]). All envs are stepped even when one fails;
+//!   the lowest failing index is reported and the batch's entries for failing envs are stale.
+//!   A failed env is unusable until [`VecEnv::reset_all`].
+
+use std::fmt;
+
+use cojump_core::backend::{BackendError, Scene};
+use cojump_core::curriculum::TaskParams;
+use cojump_core::metrics::EpisodeMetrics;
+use cojump_core::task::env::{CojumpEnv, EnvError, EnvSettings};
+use cojump_core::task::observation::{ACTION_DIM, OBS_DIM, STATE_DIM};
+use cojump_core::Model;
+use cojump_native::NativeBackend;
+use rayon::prelude::*;
+
+/// What [`VecEnv`] can refuse.
+#[derive(Debug)]
+pub enum VecEnvError {
+    /// Env `index` refused a call (construction, reset or step).
+    Env {
+        /// The env's index in the batch.
+        index: usize,
+        /// Its error.
+        source: EnvError,
+    },
+    /// An action batch's length is not the number of envs.
+    BatchSize {
+        /// `"launcher"` or `"jumper"`.
+        robot: &'static str,
+        /// The number of envs.
+        expected: usize,
+        /// The batch's length.
+        got: usize,
+    },
+    /// `num_envs` or `num_threads` is 0.
+    Empty(&'static str),
+    /// The thread pool could not be built.
+    ThreadPool(String),
+}
+
+impl fmt::Display for VecEnvError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            VecEnvError::Env { index, source } => write!(f, "env {index}: {source}"),
+            VecEnvError::BatchSize {
+                robot,
+                expected,
+                got,
+            } => write!(
+                f,
+                "{robot} action batch has {got} rows, expected {expected}"
+            ),
+            VecEnvError::Empty(what) => write!(f, "{what} must be ≥ 1"),
+            VecEnvError::ThreadPool(e) => write!(f, "thread pool: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for VecEnvError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            VecEnvError::Env { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+/// The per-env results of one [`VecEnv::step`] or [`VecEnv::reset_all`], preallocated once
+/// (every vector has one entry per env). See the [module docs](self) for what an
+/// auto-reset env's entries hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BatchOutput {
+    /// Robot L's observations (after an auto-reset: the new episode's first).
+    pub obs_l: Vec<[f32; OBS_DIM]>,
+    /// Robot J's observations (after an auto-reset: the new episode's first).
+    pub obs_j: Vec<[f32; OBS_DIM]>,
+    /// Critic states (after an auto-reset: the new episode's first).
+    pub state: Vec<[f32; STATE_DIM]>,
+    /// Robot L's rewards of this step (0 after [`VecEnv::reset_all`]).
+    pub reward_l: Vec<f64>,
+    /// Robot J's rewards of this step (0 after [`VecEnv::reset_all`]).
+    pub reward_j: Vec<f64>,
+    /// Failure endings of this step.
+    pub terminated: Vec<bool>,
+    /// Time-out endings of this step.
+    pub truncated: Vec<bool>,
+    /// Robot J's (latched) success of the episode this step belonged to.
+    pub success: Vec<bool>,
+    /// The finished episode's metrics, `Some` exactly where the episode ended this step.
+    pub metrics: Vec<Option<EpisodeMetrics>>,
+    /// The finished episode's last Robot L observation, `Some` where it ended this step.
+    pub final_obs_l: Vec<Option<[f32; OBS_DIM]>>,
+    /// The finished episode's last Robot J observation, `Some` where it ended this step.
+    pub final_obs_j: Vec<Option<[f32; OBS_DIM]>>,
+    /// The finished episode's last critic state, `Some` where it ended this step.
+    pub final_state: Vec<Option<[f32; STATE_DIM]>>,
+}
+
+impl BatchOutput {
+    fn new(n: usize) -> Self {
+        BatchOutput {
+            obs_l: vec![[0.0; OBS_DIM]; n],
+            obs_j: vec![[0.0; OBS_DIM]; n],
+            state: vec![[0.0; STATE_DIM]; n],
+            reward_l: vec![0.0; n],
+            reward_j: vec![0.0; n],
+            terminated: vec![false; n],
+            truncated: vec![false; n],
+            success: vec![false; n],
+            metrics: vec![None; n],
+            final_obs_l: vec![None; n],
+            final_obs_j: vec![None; n],
+            final_state: vec![None; n],
+        }
+    }
+
+    /// The number of envs.
+    pub fn len(&self) -> usize {
+        self.obs_l.len()
+    }
+
+    /// Whether the batch has no env (never, for a built [`VecEnv`]).
+    pub fn is_empty(&self) -> bool {
+        self.obs_l.is_empty()
+    }
+
+    /// Whether env `i`'s episode ended this step (and it was auto-reset).
+    pub fn done(&self, i: usize) -> bool {
+        self.terminated[i] || self.truncated[i]
+    }
+
+    /// One env's view, for the parallel loop.
+    fn slots(&mut self) -> Vec<Slot<'_>> {
+        let mut out = Vec::with_capacity(self.len());
+        let it = self
+            .obs_l
+            .iter_mut()
+            .zip(self.obs_j.iter_mut())
+            .zip(self.state.iter_mut())
+            .zip(self.reward_l.iter_mut())
+            .zip(self.reward_j.iter_mut())
+            .zip(self.terminated.iter_mut())
+            .zip(self.truncated.iter_mut())
+            .zip(self.success.iter_mut())
+            .zip(self.metrics.iter_mut())
+            .zip(self.final_obs_l.iter_mut())
+            .zip(self.final_obs_j.iter_mut())
+            .zip(self.final_state.iter_mut());
+        for (
+            (
+                (
+                    (
+                        (
+                            (
+                                (((((obs_l, obs_j), state), reward_l), reward_j), terminated),
+                                truncated,
+                            ),
+                            success,
+                        ),
+                        metrics,
+                    ),
+                    final_obs_l,
+                ),
+                final_obs_j,
+            ),
+            final_state,
+        ) in it
+        {
+            out.push(Slot {
+                obs_l,
+                obs_j,
+                state,
+                reward_l,
+                reward_j,
+                terminated,
+                truncated,
+                success,
+                metrics,
+                final_obs_l,
+                final_obs_j,
+                final_state,
+            });
+        }
+        out
+    }
+}
+
+/// Mutable references to one env's entries of a [`BatchOutput`].
+struct Slot<'a> {
+    obs_l: &'a mut [f32; OBS_DIM],
+    obs_j: &'a mut [f32; OBS_DIM],
+    state: &'a mut [f32; STATE_DIM],
+    reward_l: &'a mut f64,
+    reward_j: &'a mut f64,
+    terminated: &'a mut bool,
+    truncated: &'a mut bool,
+    success: &'a mut bool,
+    metrics: &'a mut Option<EpisodeMetrics>,
+    final_obs_l: &'a mut Option<[f32; OBS_DIM]>,
+    final_obs_j: &'a mut Option<[f32; OBS_DIM]>,
+    final_state: &'a mut Option<[f32; STATE_DIM]>,
+}
+
+impl Slot<'_> {
+    fn write_reset(
+        &mut self,
+        env: &mut CojumpEnv<NativeBackend>,
+        params: &TaskParams,
+    ) -> Result<(), EnvError> {
+        let (ol, oj, s) = env.reset(params)?;
+        *self.obs_l = ol;
+        *self.obs_j = oj;
+        *self.state = s;
+        *self.reward_l = 0.0;
+        *self.reward_j = 0.0;
+        *self.terminated = false;
+        *self.truncated = false;
+        *self.success = false;
+        *self.metrics = None;
+        *self.final_obs_l = None;
+        *self.final_obs_j = None;
+        *self.final_state = None;
+        Ok(())
+    }
+
+    fn write_step(
+        &mut self,
+        env: &mut CojumpEnv<NativeBackend>,
+        params: &TaskParams,
+        action_l: &[f32; ACTION_DIM],
+        action_j: &[f32; ACTION_DIM],
+    ) -> Result<(), EnvError> {
+        let out = env.step(action_l, action_j)?;
+        *self.reward_l = out.reward_l;
+        *self.reward_j = out.reward_j;
+        *self.terminated = out.terminated;
+        *self.truncated = out.truncated;
+        *self.success = out.success;
+        *self.metrics = out.metrics;
+        if out.terminated || out.truncated {
+            *self.final_obs_l = Some(out.obs_l);
+            *self.final_obs_j = Some(out.obs_j);
+            *self.final_state = Some(out.state);
+            let (ol, oj, s) = env.reset(params)?;
+            *self.obs_l = ol;
+            *self.obs_j = oj;
+            *self.state = s;
+        } else {
+            *self.obs_l = out.obs_l;
+            *self.obs_j = out.obs_j;
+            *self.state = out.state;
+            *self.final_obs_l = None;
+            *self.final_obs_j = None;
+            *self.final_state = None;
+        }
+        Ok(())
+    }
+}
+
+/// `N` Co-jump envs on the native backend, stepped in parallel with auto-reset.
+pub struct VecEnv {
+    envs: Vec<CojumpEnv<NativeBackend>>,
+    params: TaskParams,
+    pool: rayon::ThreadPool,
+    output: BatchOutput,
+    errors: Vec<Option<EnvError>>,
+}
+
+impl fmt::Debug for VecEnv {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("VecEnv")
+            .field("num_envs", &self.envs.len())
+            .field("num_threads", &self.pool.current_num_threads())
+            .field("params", &self.params)
+            .finish_non_exhaustive()
+    }
+}
+
+fn native_factory(scene: &Scene) -> Result<NativeBackend, BackendError> {
+    NativeBackend::new(scene)
+}
+
+impl VecEnv {
+    /// `num_envs` envs of `launcher` and `jumper` with `settings`, env `i` seeded by
+    /// `(seed, env_index = i)`, stepped on a pool of `num_threads` threads. Task parameters
+    /// start at [`TaskParams::default`]; call [`Self::reset_all`] before [`Self::step`].
+    pub fn new(
+        launcher: &Model,
+        jumper: &Model,
+        settings: &EnvSettings,
+        num_envs: usize,
+        seed: u64,
+        num_threads: usize,
+    ) -> Result<Self, VecEnvError> {
+        if num_envs == 0 {
+            return Err(VecEnvError::Empty("num_envs"));
+        }
+        if num_threads == 0 {
+            return Err(VecEnvError::Empty("num_threads"));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(num_threads)
+            .build()
+            .map_err(|e| VecEnvError::ThreadPool(e.to_string()))?;
+        let envs = (0..num_envs)
+            .map(|i| {
+                CojumpEnv::new(
+                    launcher.clone(),
+                    jumper.clone(),
+                    native_factory,
+                    settings.clone(),
+                    seed,
+                    i as u64,
+                )
+                .map_err(|source| VecEnvError::Env { index: i, source })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(VecEnv {
+            envs,
+            params: TaskParams::default(),
+            pool,
+            output: BatchOutput::new(num_envs),
+            errors: (0..num_envs).map(|_| None).collect(),
+        })
+    }
+
+    /// The number of envs.
+    pub fn num_envs(&self) -> usize {
+        self.envs.len()
+    }
+
+    /// The pool's thread count.
+    pub fn num_threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+
+    /// The task parameters used by the next reset (explicit or automatic).
+    pub fn task_params(&self) -> &TaskParams {
+        &self.params
+    }
+
+    /// Sets the task parameters for every later reset (curricula). Running episodes keep
+    /// theirs; [`Self::reset_all`] takes its own and also stores them here.
+    pub fn set_task_params(&mut self, params: TaskParams) {
+        self.params = params;
+    }
+
+    /// Env `i`.
+    pub fn env(&self, i: usize) -> &CojumpEnv<NativeBackend> {
+        &self.envs[i]
+    }
+
+    /// The last batch.
+    pub fn output(&self) -> &BatchOutput {
+        &self.output
+    }
+
+    /// Stores `params` as the current task parameters and resets every env with them.
+    /// Observations are the new episodes' first; rewards 0, flags false, metrics `None`.
+    pub fn reset_all(&mut self, params: &TaskParams) -> Result<&BatchOutput, VecEnvError> {
+        self.params = *params;
+        let params = &self.params;
+        let mut slots = self.output.slots();
+        self.pool.install(|| {
+            self.envs
+                .par_iter_mut()
+                .zip(slots.par_iter_mut())
+                .zip(self.errors.par_iter_mut())
+                .for_each(|((env, slot), err)| {
+                    *err = slot.write_reset(env, params).err();
+                });
+        });
+        drop(slots);
+        self.first_error()?;
+        Ok(&self.output)
+    }
+
+    /// Steps env `i` with `actions_l[i]`, `actions_j[i]`, in parallel, auto-resetting every env
+    /// whose episode ends (see the [module docs](self)).
+    pub fn step(
+        &mut self,
+        actions_l: &[[f32; ACTION_DIM]],
+        actions_j: &[[f32; ACTION_DIM]],
+    ) -> Result<&BatchOutput, VecEnvError> {
+        let n = self.envs.len();
+        for (robot, a) in [("launcher", actions_l), ("jumper", actions_j)] {
+            if a.len() != n {
+                return Err(VecEnvError::BatchSize {
+                    robot,
+                    expected: n,
+                    got: a.len(),
+                });
+            }
+        }
+        let params = &self.params;
+        let mut slots = self.output.slots();
+        self.pool.install(|| {
+            self.envs
+                .par_iter_mut()
+                .zip(slots.par_iter_mut())
+                .zip(self.errors.par_iter_mut())
+                .zip(actions_l.par_iter().zip(actions_j.par_iter()))
+                .for_each(|(((env, slot), err), (ul, uj))| {
+                    *err = slot.write_step(env, params, ul, uj).err();
+                });
+        });
+        drop(slots);
+        self.first_error()?;
+        Ok(&self.output)
+    }
+
+    /// The lowest-index error of the last batch call, taken out.
+    fn first_error(&mut self) -> Result<(), VecEnvError> {
+        let mut first = None;
+        for (index, e) in self.errors.iter_mut().enumerate() {
+            if let Some(source) = e.take() {
+                if first.is_none() {
+                    first = Some(VecEnvError::Env { index, source });
+                }
+            }
+        }
+        first.map_or(Ok(()), Err)
+    }
+}
