@@ -1,6 +1,8 @@
 //! The per-step Co-jump task: observation layout, critic state, phases, success, termination
 //! and every reward term at hand-built states.
 
+mod common;
+
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use cojump_core::spatial::{rpy_to_matrix, Vec3};
@@ -19,31 +21,6 @@ use cojump_core::task::success::{
 use cojump_core::task::tolerance::{Sigmoid, Tolerance};
 use cojump_core::{LegMap, Model};
 
-/// A minimal quadruped with the legs in `legs` file order, joints `{LEG}_{part}_joint`.
-fn quadruped(legs: &[(&str, f64, f64)]) -> String {
-    let mut s = String::from(
-        r#"<robot name="q"><link name="base"><inertial><mass value="5"/><inertia ixx="0.1" iyy="0.2" izz="0.2" ixy="0" ixz="0" iyz="0"/></inertial></link>"#,
-    );
-    for (leg, x, y) in legs {
-        let mut parent = "base".to_string();
-        for (k, part) in ["hip", "thigh", "calf"].iter().enumerate() {
-            let link = format!("{leg}_{part}");
-            let origin = if k == 0 {
-                format!("{x} {y} 0")
-            } else {
-                "0 0 -0.2".to_string()
-            };
-            let axis = if k == 0 { "1 0 0" } else { "0 1 0" };
-            s += &format!(
-                r#"<link name="{link}"><inertial><origin xyz="0 0 -0.1"/><mass value="0.5"/><inertia ixx="0.001" iyy="0.001" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
-                <joint name="{leg}_{part}_joint" type="revolute"><parent link="{parent}"/><child link="{link}"/><origin xyz="{origin}"/><axis xyz="{axis}"/><limit lower="-2" upper="2" effort="30" velocity="20"/></joint>"#
-            );
-            parent = link;
-        }
-    }
-    s + "</robot>"
-}
-
 /// The quadruped with legs in file order RR, FL, FR, RL: canonical order is a permutation.
 fn permuted() -> (Model, LegMap) {
     let legs = [
@@ -52,7 +29,8 @@ fn permuted() -> (Model, LegMap) {
         ("FR", 0.2, -0.1),
         ("RL", -0.2, 0.1),
     ];
-    let m = Model::from_urdf_str(&quadruped(&legs)).unwrap();
+    let m =
+        Model::from_urdf_str(&common::quadruped(&legs, |l, p| format!("{l}_{p}_joint"))).unwrap();
     let map = LegMap::new(&m).unwrap();
     assert_ne!(map.idx_v[0], 6, "FL is not first in the file");
     (m, map)

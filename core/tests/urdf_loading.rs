@@ -6,7 +6,7 @@ mod common;
 use cojump_core::energy::center_of_mass;
 use cojump_core::model::JointKind;
 use cojump_core::{CoreError, Data, LegMap, Model};
-use common::{robot_path, ROBOTS};
+use common::{quadruped, robot_path, ROBOTS};
 
 fn sum_of_masses(xml: &str) -> f64 {
     xml.match_indices("<mass value=\"")
@@ -70,32 +70,6 @@ fn leg_map_of_project_files_is_canonical() {
             assert_eq!(map.joint_name(&m, s), want, "{name}: slot {s}");
         }
     }
-}
-
-/// A minimal quadruped generator: legs in any order and with any naming.
-fn quadruped(legs: &[(&str, f64, f64)], joint_name: impl Fn(&str, &str) -> String) -> String {
-    let mut s = String::from(
-        r#"<robot name="q"><link name="base"><inertial><mass value="5"/><inertia ixx="0.1" iyy="0.2" izz="0.2" ixy="0" ixz="0" iyz="0"/></inertial></link>"#,
-    );
-    for (leg, x, y) in legs {
-        let mut parent = "base".to_string();
-        for (k, part) in ["hip", "thigh", "calf"].iter().enumerate() {
-            let link = format!("{leg}_{part}_link");
-            let origin = if k == 0 {
-                format!("{x} {y} 0")
-            } else {
-                "0 0 -0.2".to_string()
-            };
-            let axis = if k == 0 { "1 0 0" } else { "0 1 0" };
-            s += &format!(
-                r#"<link name="{link}"><inertial><origin xyz="0 0 -0.1"/><mass value="0.5"/><inertia ixx="0.001" iyy="0.001" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
-                <joint name="{}" type="revolute"><parent link="{parent}"/><child link="{link}"/><origin xyz="{origin}"/><axis xyz="{axis}"/><limit lower="-2" upper="2" effort="30" velocity="20"/></joint>"#,
-                joint_name(leg, part)
-            );
-            parent = link;
-        }
-    }
-    s + "</robot>"
 }
 
 #[test]
