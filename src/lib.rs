@@ -9,6 +9,7 @@
 pub use cojump_core as core;
 
 pub mod cli;
+pub mod config;
 pub mod robots;
 #[cfg(feature = "native")]
 pub mod vec_env;

@@ -46,6 +46,44 @@ enum Command {
         #[arg(long, default_value = "fast")]
         solver: String,
     },
+    /// Describe a task config (sizes, layouts, reward terms and weights, curricula,
+    /// randomisation) as JSON; with --toml, print the fully resolved config instead.
+    Task {
+        /// Config file, or the name of an embedded preset (see configs/).
+        #[arg(long, default_value = cojump::config::DEFAULT_PRESET)]
+        config: String,
+        /// Print the resolved config as TOML (every key, `extends` applied).
+        #[arg(long)]
+        toml: bool,
+    },
+    /// Run episodes of a task config under a fixed policy; print the metrics table and each
+    /// reward term's mean episode sum per robot.
+    Rollout {
+        /// Config file, or the name of an embedded preset (see configs/).
+        #[arg(long, default_value = cojump::config::DEFAULT_PRESET)]
+        config: String,
+        /// Episodes to run.
+        #[arg(long, default_value_t = 16)]
+        episodes: usize,
+        /// Seed of the env streams and the random policy.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Worker threads stepping the envs.
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
+        /// Parallel envs (at most --episodes).
+        #[arg(long, default_value_t = 16)]
+        envs: usize,
+        /// zero, random or scripted (an open-loop crouch-and-extend jump).
+        #[arg(long, default_value = "zero")]
+        policy: String,
+        /// Task parameters: `final` (every curriculum complete) or `initial` (first stages).
+        #[arg(long, default_value = "final")]
+        stage: String,
+        /// Print JSON instead of tables.
+        #[arg(long)]
+        json: bool,
+    },
     /// Time the standard scenes (µs per 5 ms substep).
     Bench {
         /// Physics backend.
@@ -93,6 +131,46 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             );
             Ok(None)
         }
+        Command::Task { config, toml } => {
+            let cfg = load_config(&config)?;
+            if toml {
+                print!("{}", cfg.to_toml());
+                return Ok(None);
+            }
+            cli::task::describe(&cfg).map(Some)
+        }
+        Command::Rollout {
+            config,
+            episodes,
+            seed,
+            threads,
+            envs,
+            policy,
+            stage,
+            json,
+        } => {
+            let cfg = load_config(&config)?;
+            let policy: cli::rollout::FixedPolicy = policy.parse()?;
+            let stage: cli::rollout::Stage = stage.parse()?;
+            if threads == 0 {
+                return Err(CliError("--threads must be ≥ 1".into()));
+            }
+            let started = std::time::Instant::now();
+            let res = cli::rollout::rollout(&cfg, policy, stage, episodes, envs, seed, threads)?;
+            let h = cli::rollout::stage_params(&cfg.curriculum, stage)?.target_height_max;
+            let (doc, text) = cli::rollout::report(&cfg, policy, &res, h, json);
+            if !json {
+                print!("{text}");
+                std::io::Write::flush(&mut std::io::stdout()).ok();
+                eprintln!(
+                    "{} episodes, {} batch steps in {:.1} s",
+                    res.episodes.len(),
+                    res.batch_steps,
+                    started.elapsed().as_secs_f64()
+                );
+            }
+            Ok(doc)
+        }
         Command::Bench {
             backend,
             solver,
@@ -107,6 +185,10 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             Ok(json.then_some(doc))
         }
     }
+}
+
+fn load_config(spec: &str) -> Result<cojump::config::TaskConfig, CliError> {
+    cojump::config::TaskConfig::load(spec).map_err(|e| CliError(e.to_string()))
 }
 
 fn main() -> ExitCode {

@@ -28,6 +28,7 @@ use cojump_core::curriculum::TaskParams;
 use cojump_core::metrics::EpisodeMetrics;
 use cojump_core::task::env::{CojumpEnv, EnvError, EnvSettings};
 use cojump_core::task::observation::{ACTION_DIM, OBS_DIM, STATE_DIM};
+use cojump_core::task::reward::RewardTerms;
 use cojump_core::Model;
 use cojump_native::NativeBackend;
 use rayon::prelude::*;
@@ -113,6 +114,9 @@ pub struct BatchOutput {
     pub final_obs_j: Vec<Option<[f32; OBS_DIM]>>,
     /// The finished episode's last critic state, `Some` where it ended this step.
     pub final_state: Vec<Option<[f32; STATE_DIM]>>,
+    /// The finished episode's per-term reward sums `[Robot L, Robot J]`, `Some` where it
+    /// ended this step.
+    pub final_terms: Vec<Option<[RewardTerms; 2]>>,
 }
 
 impl BatchOutput {
@@ -130,6 +134,7 @@ impl BatchOutput {
             final_obs_l: vec![None; n],
             final_obs_j: vec![None; n],
             final_state: vec![None; n],
+            final_terms: vec![None; n],
         }
     }
 
@@ -164,25 +169,29 @@ impl BatchOutput {
             .zip(self.metrics.iter_mut())
             .zip(self.final_obs_l.iter_mut())
             .zip(self.final_obs_j.iter_mut())
-            .zip(self.final_state.iter_mut());
+            .zip(self.final_state.iter_mut())
+            .zip(self.final_terms.iter_mut());
         for (
             (
                 (
                     (
                         (
                             (
-                                (((((obs_l, obs_j), state), reward_l), reward_j), terminated),
-                                truncated,
+                                (
+                                    (((((obs_l, obs_j), state), reward_l), reward_j), terminated),
+                                    truncated,
+                                ),
+                                success,
                             ),
-                            success,
+                            metrics,
                         ),
-                        metrics,
+                        final_obs_l,
                     ),
-                    final_obs_l,
+                    final_obs_j,
                 ),
-                final_obs_j,
+                final_state,
             ),
-            final_state,
+            final_terms,
         ) in it
         {
             out.push(Slot {
@@ -198,6 +207,7 @@ impl BatchOutput {
                 final_obs_l,
                 final_obs_j,
                 final_state,
+                final_terms,
             });
         }
         out
@@ -218,6 +228,7 @@ struct Slot<'a> {
     final_obs_l: &'a mut Option<[f32; OBS_DIM]>,
     final_obs_j: &'a mut Option<[f32; OBS_DIM]>,
     final_state: &'a mut Option<[f32; STATE_DIM]>,
+    final_terms: &'a mut Option<[RewardTerms; 2]>,
 }
 
 impl Slot<'_> {
@@ -239,6 +250,7 @@ impl Slot<'_> {
         *self.final_obs_l = None;
         *self.final_obs_j = None;
         *self.final_state = None;
+        *self.final_terms = None;
         Ok(())
     }
 
@@ -260,6 +272,7 @@ impl Slot<'_> {
             *self.final_obs_l = Some(out.obs_l);
             *self.final_obs_j = Some(out.obs_j);
             *self.final_state = Some(out.state);
+            *self.final_terms = out.episode_terms;
             let (ol, oj, s) = env.reset(params)?;
             *self.obs_l = ol;
             *self.obs_j = oj;
@@ -271,6 +284,7 @@ impl Slot<'_> {
             *self.final_obs_l = None;
             *self.final_obs_j = None;
             *self.final_state = None;
+            *self.final_terms = None;
         }
         Ok(())
     }

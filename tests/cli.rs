@@ -259,3 +259,104 @@ fn bench_reports_every_standard_scene() {
         assert!(s["contacts_max"].as_u64().unwrap() >= 4, "{s}");
     }
 }
+
+#[test]
+fn task_describes_sizes_layouts_terms_curricula_and_randomization() {
+    let (code, out, err) = cojump(&["task", "--config", "js01-go2-finetune"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["observation"]["dim"], 52);
+    assert_eq!(v["state"]["dim"], 107);
+    assert_eq!(v["action"]["dim"], 12);
+    assert_eq!(v["action"]["joint_order"][0], "FL_hip");
+    assert_eq!(v["action"]["joint_order"][11], "RR_calf");
+    // The layouts tile their vectors exactly, in order.
+    for (key, dim) in [("observation", 52), ("state", 107)] {
+        let mut at = 0;
+        for block in v[key]["layout"].as_array().unwrap() {
+            assert_eq!(block["start"], at, "{key} {block}");
+            at = block["end"].as_u64().unwrap();
+        }
+        assert_eq!(at, dim, "{key}");
+    }
+    let cfg = cojump::config::TaskConfig::preset("js01-go2-finetune").unwrap();
+    let terms = v["rewards"]["terms"].as_array().unwrap();
+    assert_eq!(terms.len(), 29);
+    let wl = cfg.env.reward.launcher.to_array();
+    let wj = cfg.env.reward.jumper.to_array();
+    for (i, t) in terms.iter().enumerate() {
+        assert_eq!(t["launcher"].as_f64().unwrap(), wl[i], "{t}");
+        assert_eq!(t["jumper"].as_f64().unwrap(), wj[i], "{t}");
+    }
+    assert_eq!(v["robots"]["launcher"], "js01");
+    assert_eq!(v["action"]["launcher"]["kp"], 200.0);
+    assert_eq!(v["curriculum"]["final_params"]["target_height_max"], 1.6);
+    let names: Vec<&str> = v["curriculum"]["curricula"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["gravity", "target", "initialization", "delay", "flip"]
+    );
+    assert_eq!(
+        v["randomization"]["communication_delay"]["max"].as_f64(),
+        Some(0.005)
+    );
+
+    let (code, _, err) = cojump(&["task", "--config", "no-such-preset"]);
+    assert_eq!(code, 2);
+    assert!(err.starts_with("error: no config file or preset"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
+
+#[test]
+fn rollout_is_the_same_at_any_thread_count_and_reports_every_term() {
+    let run = |threads: &str, policy: &str| -> Value {
+        let (code, out, err) = cojump(&[
+            "rollout",
+            "--episodes",
+            "3",
+            "--envs",
+            "3",
+            "--seed",
+            "4",
+            "--threads",
+            threads,
+            "--policy",
+            policy,
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let one = run("1", "random");
+    let two = run("2", "random");
+    assert_eq!(one, two, "thread count changed the result");
+    assert_eq!(one["episodes"], 3);
+    assert_eq!(one["per_episode"].as_array().unwrap().len(), 3);
+    let terms = one["reward_terms_mean_episode_sum"].as_object().unwrap();
+    assert_eq!(terms.len(), 29);
+    // Random actions are penalised by the action-rate term of both robots.
+    for robot in ["launcher", "jumper"] {
+        assert!(
+            terms["action_rate"][robot].as_f64().unwrap() < 0.0,
+            "{robot}"
+        );
+    }
+    // The scripted jump lifts Robot J far above where zero actions leave it.
+    let peak = |v: &Value| v["metrics"]["peak_jumper_height"]["mean"].as_f64().unwrap();
+    let scripted = run("2", "scripted");
+    let zero = run("2", "zero");
+    assert!(
+        peak(&scripted) > peak(&zero) + 0.3,
+        "scripted {} vs zero {}",
+        peak(&scripted),
+        peak(&zero)
+    );
+    let (code, _, err) = cojump(&["rollout", "--policy", "clever"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--policy"), "{err}");
+}

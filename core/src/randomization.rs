@@ -289,7 +289,7 @@ pub struct RobotSample {
     pub kd_gain: f64,
     /// Actuator time lag on joint targets, s (see [`ActionDelay`]).
     pub actuator_lag: f64,
-    /// Delay of this robot's observations, s (see [`ActionDelay`]).
+    /// Delay of this robot's observations, s (whole substeps, see `task::env`).
     pub communication_delay: f64,
     /// Push force on the base, world frame, N.
     pub push_force: [f64; 3],

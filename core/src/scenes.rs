@@ -27,6 +27,16 @@ pub fn default_stance(robot: &str) -> [f64; 12] {
     }
 }
 
+/// The folded "prone" pose (canonical order) the initialization curriculum blends towards:
+/// hips neutral, thighs forward and calves folded near their limits, so the trunk rests flat on
+/// the surface below (the paper's Robot J "resting flat on Robot L's back"). Inside every
+/// project robot's joint limits (Go1's calf stops at −2.70 rad, Go2's at −2.72).
+pub fn prone_stance() -> [f64; 12] {
+    [
+        0.0, 1.2, -2.6, 0.0, 1.2, -2.6, 0.0, 1.2, -2.6, 0.0, 1.2, -2.6,
+    ]
+}
+
 /// PD gains `(Kp, Kd)` that hold each project robot in its stance *without a policy* (the
 /// standard scenes, `cojump sim`, the physics tests). The jumpers use the paper's hardware
 /// gains (Go2: 40 / 1.2; Go1 the same). The launchers carry the jumper and, with no policy

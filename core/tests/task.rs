@@ -200,6 +200,12 @@ fn phases_and_events() {
     assert_eq!(p.phase(), Phase::Landing);
     p.reset();
     assert_eq!(p.phase(), Phase::Initial);
+    // Falling from the initial gap (no foot has touched yet) is not a takeoff.
+    assert_eq!(p.update(off), PhaseEvent::None);
+    assert_eq!(p.update(off), PhaseEvent::None);
+    assert_eq!(p.phase(), Phase::Initial);
+    assert_eq!(p.update([false, true, false, false]), PhaseEvent::None);
+    assert_eq!(p.update(off), PhaseEvent::Takeoff);
 
     let f = [
         Vec3::new(0.0, 0.0, 1.01),

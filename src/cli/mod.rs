@@ -3,7 +3,10 @@
 
 pub mod bench;
 pub mod dynamics;
+#[cfg(feature = "native")]
+pub mod rollout;
 pub mod sim;
+pub mod task;
 
 use std::fmt;
 

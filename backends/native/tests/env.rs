@@ -79,9 +79,12 @@ fn reset_gives_finite_observations_of_the_right_layout() {
 #[test]
 fn zero_actions_for_two_seconds_keep_both_robots_standing() {
     let mut env = make_env(EnvSettings::default(), 3, 1);
+    // Upright start (the initialization curriculum's first posture); the prone start has its
+    // own test.
     let params = TaskParams {
         settling_delay_min: 0.0,
         settling_delay_max: 0.0,
+        init_orientation: 0.0,
         ..TaskParams::default()
     };
     env.reset(&params).unwrap();
@@ -186,6 +189,7 @@ fn scripted_crouch_and_extend_jump_goes_through_the_phases() {
         settling_delay_min: 0.0,
         settling_delay_max: 0.0,
         init_height: 0.0,
+        init_orientation: 0.0,
         ..TaskParams::default()
     };
     env.reset(&params).unwrap();
@@ -285,4 +289,113 @@ fn default_settings_validate_and_bad_ones_do_not() {
         ..EnvSettings::default()
     };
     assert!(bad.validate().is_err());
+}
+
+#[test]
+fn prone_start_rests_on_the_board_and_stands_up_under_zero_actions() {
+    use cojump_core::backend::PhysicsBackend;
+    use cojump_core::scenes::prone_stance;
+    let mut env = make_env(EnvSettings::default(), 5, 0);
+    let upright = TaskParams {
+        settling_delay_min: 0.0,
+        settling_delay_max: 0.0,
+        init_height: 0.0,
+        init_orientation: 0.0,
+        ..TaskParams::default()
+    };
+    env.reset(&upright).unwrap();
+    let z_upright = env.backend().q(JUMPER)[2];
+    // A 1 s settling delay: the jumper stands up from the prone posture under zero actions
+    // (its PD targets are the default pose) and may hop doing so; phases do not advance then.
+    let prone = TaskParams {
+        init_orientation: 1.0,
+        settling_delay_min: 1.0,
+        settling_delay_max: 1.0,
+        ..upright
+    };
+    let (_, oj, _) = env.reset(&prone).unwrap();
+    let z_prone = env.backend().q(JUMPER)[2];
+    // The observation's joint angles are relative to the default pose: q − q̃ = q_prone − q̃.
+    let stance = cojump_core::scenes::default_stance("go1");
+    let target = prone_stance();
+    for s in 0..12 {
+        let rel = f64::from(oj[ObsLayout::JOINT_POS][s]);
+        assert!(
+            (rel - (target[s] - stance[s])).abs() < 1e-5,
+            "joint {s}: {rel} vs {}",
+            target[s] - stance[s]
+        );
+    }
+    assert!(
+        z_upright - z_prone > 0.1,
+        "prone base {z_prone} m is not below the upright {z_upright} m"
+    );
+    let zero = [0.0f32; 12];
+    let mut phases = vec![env.phase(JUMPER)];
+    for i in 0..100 {
+        let o = env.step(&zero, &zero).unwrap();
+        assert!(!o.terminated && !o.truncated, "step {i} ended the episode");
+        assert!(finite(&o.state));
+        if *phases.last().unwrap() != env.phase(JUMPER) {
+            phases.push(env.phase(JUMPER));
+        }
+    }
+    let b = env.backend();
+    let (ql, qj) = (b.q(LAUNCHER), b.q(JUMPER));
+    eprintln!(
+        "prone start: base {z_prone:.3} m (upright {z_upright:.3} m), after 2 s {:.3} m above the launcher's base, phases {phases:?}",
+        qj[2] - ql[2]
+    );
+    assert!(qj[2] - ql[2] > 0.3, "the jumper did not stand up");
+    assert_eq!(phases, [Phase::Initial], "standing up is not a jump");
+    let feet = b.contacts(JUMPER).feet;
+    assert!(feet.iter().all(|f| f.z > 5.0), "jumper feet loads {feet:?}");
+}
+
+#[test]
+fn communication_delay_of_a_whole_policy_step_shows_the_previous_state() {
+    use cojump_core::randomization::{RandomizationSettings, Range};
+    let mut settings = EnvSettings {
+        randomization: RandomizationSettings::disabled(),
+        ..EnvSettings::default()
+    };
+    let mut delayed = settings.clone();
+    // Four substeps of 5 ms: a 20 ms delay is exactly one policy step.
+    delayed.randomization.communication_delay = Range::new(0.02, 0.02);
+    settings.randomization.communication_delay = Range::new(0.0, 0.0);
+    let mut a = make_env(settings, 11, 0);
+    let mut b = make_env(delayed, 11, 0);
+    let params = TaskParams {
+        settling_delay_min: 0.0,
+        settling_delay_max: 0.0,
+        init_orientation: 0.0,
+        ..TaskParams::default()
+    };
+    a.reset(&params).unwrap();
+    b.reset(&params).unwrap();
+    let mut prev: Option<StepOutput> = None;
+    for k in 0..20 {
+        let u: [f32; 12] = std::array::from_fn(|s| 0.3 * ((k + s) as f32 * 0.7).sin());
+        let oa = a.step(&u, &u).unwrap();
+        let ob = b.step(&u, &u).unwrap();
+        // The delay changes what the robots see, not the physics.
+        assert_eq!(oa.reward_j, ob.reward_j, "step {k}");
+        if let Some(p) = &prev {
+            // Proprioception (angular velocity .. joint velocities) lags one step; the
+            // previous action and the command are current.
+            for (obs_now, obs_prev) in [(&ob.obs_l, &p.obs_l), (&ob.obs_j, &p.obs_j)] {
+                assert_eq!(
+                    &obs_now[ObsLayout::BASE_ANG_VEL.start..ObsLayout::JOINT_VEL.end],
+                    &obs_prev[ObsLayout::BASE_ANG_VEL.start..ObsLayout::JOINT_VEL.end],
+                    "step {k}"
+                );
+            }
+            assert_eq!(
+                &ob.obs_j[ObsLayout::PREV_ACTION],
+                &oa.obs_j[ObsLayout::PREV_ACTION]
+            );
+        }
+        assert_ne!(oa.obs_j, ob.obs_j, "step {k}: the delay had no effect");
+        prev = Some(oa);
+    }
 }

@@ -17,25 +17,29 @@
 //!   launcher's base along the sampled direction `θ ~ U[0, target_yaw_max]` (world yaw; the
 //!   launcher faces +x) and the box yawed by `θ` so that a face looks at the launcher.
 //! - **Initial pose.** Robot L stands in its default pose at the origin, facing +x. Robot J
-//!   stands upright in its default pose above the board, offset by the sampled stack offset and
-//!   yaw, its base at world height [`TaskParams::init_height`], raised if needed to the height
-//!   where its lowest point touches the board (never interpenetrating). The curriculum's
-//!   upright → prone interpolation ([`TaskParams::init_orientation`]) is **not** applied: the
-//!   jumper always starts upright.
+//!   starts above the board, offset by the sampled stack offset and yaw, in the posture
+//!   `(1 − s)·q̃ + s·q_prone` with `s =` [`TaskParams::init_orientation`] (0 upright in its
+//!   default pose, 1 folded flat on the board: [`prone_stance`]), its base at world height
+//!   [`TaskParams::init_height`], raised if needed to the height where its lowest point
+//!   touches the board in that posture (never interpenetrating). The PD targets stay `q̃ + βu`,
+//!   so during the settling delay a prone jumper stands up on the board.
 //! - **Commands.** Robot J: [`Command::ballistic`] from its initial base position to the target
 //!   centre, landing at its standing base height above the platform's top, with the apex
 //!   `apex_clearance` above the higher of start and landing; yaw target = its initial heading.
 //!   Robot L: stay (zero horizontal velocity, its initial heading, its initial base height).
 //!   The yaw-rate command is 0 for both.
 //! - **Settling delay.** `t_delay ~ U[settling_delay_min, settling_delay_max]`, rounded to
-//!   policy steps; during it both actions are replaced by zeros (the robots hold `q̃`). The
+//!   policy steps; during it both actions are replaced by zeros (the robots hold `q̃`) and the
+//!   phases do not advance (a prone jumper standing up may hop; that is not the jump). The
 //!   *applied* action (zeros during the delay, else the clipped action) is what the
 //!   observation's previous action and the action-rate/smoothness terms see.
 //! - **Randomisation.** Dynamics (friction, added mass, CoM) go into the scene; Kp/Kd gains
 //!   multiply the configured gains; the actuator lag delays the PD targets by whole substeps
 //!   ([`ActionDelay`]); the push wrench is applied to each base (redrawn per
-//!   `push_interval_steps`). The *communication delay* is not applied (≤ 5 ms, at most one
-//!   substep): observations are always of the current state.
+//!   `push_interval_steps`). The *communication delay* `d` of each robot makes its
+//!   observation that of the state `round(d / dt)` substeps (at most `substeps`) before the end
+//!   of the policy step (the paper's 0–5 ms is 0 or 1 substep of 5 ms); the critic state is
+//!   built from those observations and the current base positions.
 //! - **Flip assist.** [`TaskParams::flip_torque`] is applied as a torque about Robot J's base
 //!   y axis (positive nose-down) while Robot J is in flight.
 //! - **Per-step quantities.** Foot contacts, calf/thigh forces and torques are those of the last
@@ -43,8 +47,10 @@
 //!   largest over the substeps (an impact must not slip between substeps). `q̈` is the finite
 //!   difference of `q̇` over the policy step. Phases are updated once per policy step.
 //! - **Success** is the standard touchdown success of Robot J ([`touchdown_success`]), judged at
-//!   its touchdown event and latched; the accumulated pitch is available
-//!   ([`CojumpEnv::accumulated_pitch`], counted from takeoff) for flip evaluation.
+//!   its touchdown event and latched; with [`SuccessSettings::require_flip`] it is the flip
+//!   success ([`flip_success`]) with the pitch accumulated from takeoff
+//!   ([`CojumpEnv::accumulated_pitch`]) and roll/yaw (yaw relative to the yaw target) at
+//!   touchdown.
 
 use alloc::boxed::Box;
 use alloc::string::{String, ToString};
@@ -64,7 +70,7 @@ use crate::randomization::{
     push_due, sample, ActionDelay, EpisodeRng, EpisodeSample, RandomizationSettings,
 };
 use crate::scenes::{
-    board_top, default_stance, hold_gains, standing_configuration, JUMPER, LAUNCHER,
+    board_top, default_stance, hold_gains, prone_stance, standing_configuration, JUMPER, LAUNCHER,
 };
 use crate::spatial::{quaternion_xyzw_to_matrix, rpy_to_matrix, Force, Se3, Vec3};
 use crate::task::observation::{
@@ -73,7 +79,9 @@ use crate::task::observation::{
 };
 use crate::task::phase::{feet_in_contact, Phase, PhaseEvent, PhaseTracker};
 use crate::task::reward::{compute, RewardSettings, RewardTerms, StepContext};
-use crate::task::success::{termination, touchdown_success, PitchAccumulator, SuccessSettings};
+use crate::task::success::{
+    flip_success, termination, touchdown_success, PitchAccumulator, SuccessSettings,
+};
 
 /// PD gains and action scale of one robot.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -264,6 +272,8 @@ pub struct StepOutput {
     pub success: bool,
     /// The episode's metrics, on the step that ends it.
     pub metrics: Option<EpisodeMetrics>,
+    /// The episode's per-term reward sums `[Robot L, Robot J]`, on the step that ends it.
+    pub episode_terms: Option<[RewardTerms; 2]>,
 }
 
 /// One robot's fixed data and per-episode buffers.
@@ -295,6 +305,11 @@ struct Agent {
     initial_height: f64,
     base_force_max: f64,
     obs: [f32; OBS_DIM],
+    /// Substeps by which this robot's observation lags (communication delay).
+    comm_steps: u32,
+    /// The state the observation is made of (a copy taken `comm_steps` before the step's end).
+    obs_q: Vec<f64>,
+    obs_v: Vec<f64>,
 }
 
 impl Agent {
@@ -358,6 +373,9 @@ impl Agent {
             initial_height: 0.0,
             base_force_max: 0.0,
             obs: [0.0; OBS_DIM],
+            comm_steps: 0,
+            obs_q: model.neutral(),
+            obs_v: vec![0.0; model.nv],
             model,
         })
     }
@@ -399,6 +417,12 @@ impl Agent {
             self.q_target[s] = self.stance[s] + self.gains.action_scale * u[s];
             self.target_model[self.map.idx_v[s] - self.v0] = self.q_target[s];
         }
+    }
+
+    /// Copies the state the next observation is made of.
+    fn snapshot(&mut self, q: &[f64], v: &[f64]) {
+        self.obs_q.copy_from_slice(q);
+        self.obs_v.copy_from_slice(v);
     }
 
     /// Feet z relative to the base, base frame, m (runs forward kinematics on `q`).
@@ -478,6 +502,8 @@ pub struct CojumpEnv<B: PhysicsBackend> {
     q_launcher: Vec<f64>,
     /// Robot J's configuration standing in contact on the board, before offsets.
     q_jumper: Vec<f64>,
+    /// Height of the board's top surface with Robot L standing, m.
+    board_top: f64,
     seed: u64,
     env: u64,
     episode: u64,
@@ -493,6 +519,8 @@ pub struct CojumpEnv<B: PhysicsBackend> {
     pitch: PitchAccumulator,
     jumper_prev_quat: [f64; 4],
     metrics: EpisodeAccumulator,
+    /// Per-term reward sums of the current episode `[L, J]`.
+    term_sums: [RewardTerms; 2],
     state: [f32; STATE_DIM],
 }
 
@@ -553,6 +581,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             agents: [launcher, jumper],
             q_launcher,
             q_jumper,
+            board_top: top,
             seed,
             env: env_index,
             episode: 0,
@@ -568,6 +597,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             pitch: PitchAccumulator::new(),
             jumper_prev_quat: [0.0, 0.0, 0.0, 1.0],
             metrics: EpisodeAccumulator::new(),
+            term_sums: [RewardTerms::default(); 2],
             state: [0.0; STATE_DIM],
         })
     }
@@ -627,6 +657,11 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         self.pitch.total()
     }
 
+    /// Per-term reward sums of the current episode so far, `[Robot L, Robot J]`.
+    pub fn episode_reward_terms(&self) -> &[RewardTerms; 2] {
+        &self.term_sums
+    }
+
     /// Whether Robot J's success is latched.
     pub fn success(&self) -> bool {
         self.success
@@ -654,7 +689,16 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             ],
         };
         self.target_yaw = yaw;
-        let mut qj = self.q_jumper.clone();
+        let mut qj = if params.init_orientation > 0.0 {
+            let s = params.init_orientation.min(1.0);
+            let a = &self.agents[JUMPER];
+            let prone = prone_stance();
+            let posture: [f64; 12] =
+                core::array::from_fn(|k| (1.0 - s) * a.stance[k] + s * prone[k]);
+            standing_configuration(&a.model, &posture, 0.0, 0.0, self.board_top)?
+        } else {
+            self.q_jumper.clone()
+        };
         qj[2] = qj[2].max(params.init_height);
         let scene = build_scene(
             [&self.agents[LAUNCHER], &self.agents[JUMPER]],
@@ -676,6 +720,16 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             smp.jumper.kd_gain,
             smp.jumper.actuator_lag,
         )?;
+        let substeps = self.settings.substeps;
+        let dt = self.settings.dt;
+        for (r, d) in [
+            (LAUNCHER, smp.launcher.communication_delay),
+            (JUMPER, smp.jumper.communication_delay),
+        ] {
+            let a = &mut self.agents[r];
+            a.comm_steps = (libm::round(d.max(0.0) / dt) as u32).min(substeps);
+            a.snapshot(self.backend.q(r), self.backend.v(r));
+        }
         self.sample = smp;
         self.rng = rng;
         self.settle_steps = libm::round(delay / self.settings.policy_dt()) as u64;
@@ -685,6 +739,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         self.success = false;
         self.pitch.reset();
         self.metrics.reset();
+        self.term_sums = [RewardTerms::default(); 2];
         let qj = self.backend.q(JUMPER);
         self.jumper_prev_quat = [qj[3], qj[4], qj[5], qj[6]];
 
@@ -731,8 +786,8 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         for r in [LAUNCHER, JUMPER] {
             let a = &mut self.agents[r];
             robot_observation(
-                self.backend.q(r),
-                self.backend.v(r),
+                &a.obs_q,
+                &a.obs_v,
                 &a.map,
                 &a.stance,
                 &a.action,
@@ -811,7 +866,14 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         }
 
         let dt = self.settings.dt;
-        for _ in 0..self.settings.substeps {
+        let substeps = self.settings.substeps;
+        for r in [LAUNCHER, JUMPER] {
+            if self.agents[r].comm_steps == substeps {
+                let (q, v) = (self.backend.q(r), self.backend.v(r));
+                self.agents[r].snapshot(q, v);
+            }
+        }
+        for i in 1..=substeps {
             for r in [LAUNCHER, JUMPER] {
                 let a = &mut self.agents[r];
                 a.lag.push(&a.target_model, &mut a.target_lagged)?;
@@ -824,6 +886,9 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
                 let f = self.backend.contacts(r).base.norm();
                 let a = &mut self.agents[r];
                 a.base_force_max = a.base_force_max.max(f);
+                if substeps - i == a.comm_steps {
+                    a.snapshot(self.backend.q(r), self.backend.v(r));
+                }
             }
         }
         self.step_count += 1;
@@ -836,7 +901,11 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         ];
         let mut events = [PhaseEvent::None; 2];
         for r in [LAUNCHER, JUMPER] {
-            events[r] = self.agents[r].phase.update(rd[r].feet_contact);
+            if settling {
+                self.agents[r].phase.hold(rd[r].feet_contact);
+            } else {
+                events[r] = self.agents[r].phase.update(rd[r].feet_contact);
+            }
         }
         let j = &rd[JUMPER];
         // Accumulated pitch of Robot J, counted from its takeoff.
@@ -849,15 +918,27 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
 
         let touchdown = events[JUMPER] == PhaseEvent::Touchdown;
         let target_xy = [self.target.position[0], self.target.position[1]];
-        let success_now = touchdown
-            && !self.success
-            && touchdown_success(
+        let success_now = touchdown && !self.success && {
+            let td = touchdown_success(
                 &j.position,
                 j.gravity[2],
                 &target_xy,
                 self.target.top_height(),
                 &self.settings.success,
             );
+            if self.settings.success.require_flip {
+                let yaw = wrap_angle(j.heading - self.agents[JUMPER].command.yaw);
+                flip_success(
+                    td,
+                    self.pitch.total(),
+                    j.rpy[0],
+                    yaw,
+                    &self.settings.success,
+                )
+            } else {
+                td
+            }
+        };
         self.success |= success_now;
         let took_off = self.agents[JUMPER].phase.phase() != Phase::Initial;
         let term = termination(
@@ -917,6 +998,9 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
                 &self.settings.reward.jumper
             };
             rewards[r] = compute(&ctx, w, &self.settings.reward.alpha, &mut terms[r]);
+            for (sum, v) in self.term_sums[r].values.iter_mut().zip(terms[r].values) {
+                *sum += v;
+            }
         }
         for r in [LAUNCHER, JUMPER] {
             self.agents[r].qd_prev = rd[r].qd;
@@ -959,6 +1043,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             truncated,
             success: self.success,
             metrics: done.then(|| self.metrics.finish()),
+            episode_terms: done.then_some(self.term_sums),
         })
     }
 }

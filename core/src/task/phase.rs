@@ -1,7 +1,10 @@
 //! The jump phases of one robot (paper §III-C, after Atanassov et al. 2025): Initial → Flight →
 //! Landing, driven by foot contacts.
 //!
-//! `feet in contact ⇒ phase, event`: Initial until all four feet have left contact (takeoff),
+//! `feet in contact ⇒ phase, event`: Initial until all four feet have left contact (takeoff)
+//! *after at least one foot has been in contact since the reset* — a jumper dropped from the
+//! initialization curriculum's gap, or resting on its belly in the prone start, has not taken
+//! off —
 //! then Flight until the first foot touches anything again (touchdown), then Landing for the
 //! rest of the episode. The paper's Landing phase is "all limbs re-establish contact"; the
 //! first contact is taken as the event because that is when the impact starts and the
@@ -47,6 +50,8 @@ pub enum PhaseEvent {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct PhaseTracker {
     phase: Phase,
+    /// A foot has touched something since the reset (takeoff needs it).
+    armed: bool,
 }
 
 impl PhaseTracker {
@@ -58,6 +63,7 @@ impl PhaseTracker {
     /// Back to [`Phase::Initial`] (episode reset).
     pub fn reset(&mut self) {
         self.phase = Phase::Initial;
+        self.armed = false;
     }
 
     /// The current phase.
@@ -65,11 +71,22 @@ impl PhaseTracker {
         self.phase
     }
 
+    /// Records this step's foot contacts without changing the phase (the settling delay, when
+    /// the robots only hold their pose: a jumper standing up from the prone start may hop,
+    /// and that hop is not the jump).
+    pub fn hold(&mut self, feet_in_contact: [bool; 4]) {
+        self.armed |= feet_in_contact.iter().any(|&c| c);
+    }
+
     /// Advances with this step's foot contacts (canonical order).
     pub fn update(&mut self, feet_in_contact: [bool; 4]) -> PhaseEvent {
         let any = feet_in_contact.iter().any(|&c| c);
         match self.phase {
-            Phase::Initial if !any => {
+            Phase::Initial if any => {
+                self.armed = true;
+                PhaseEvent::None
+            }
+            Phase::Initial if self.armed => {
                 self.phase = Phase::Flight;
                 PhaseEvent::Takeoff
             }

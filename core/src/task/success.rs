@@ -22,6 +22,9 @@ pub struct SuccessSettings {
     /// Largest horizontal distance of Robot J's base from the target centre at touchdown, m
     /// (strict). Default 0.4.
     pub xy_tolerance: f64,
+    /// Judge success by the flip criterion ([`flip_success`]: the touchdown success *and* a
+    /// full front flip) instead of the touchdown alone. Default false (the flip preset sets it).
+    pub require_flip: bool,
     /// Flip: the accumulated pitch must exceed this, rad. Default 3π/2.
     pub flip_pitch: f64,
     /// Flip: `|roll|` and `|yaw|` at touchdown must stay below this, rad. Default π/6.
@@ -41,6 +44,7 @@ impl Default for SuccessSettings {
         Self {
             height_margin: 0.2,
             xy_tolerance: 0.4,
+            require_flip: false,
             flip_pitch: 1.5 * PI,
             flip_orientation: FRAC_PI_6,
             base_force_limit: 1500.0,

@@ -1,0 +1,292 @@
+//! Task presets: every file in configs/ is embedded and valid, the base preset spells out every
+//! key and equals the code's defaults (the paper), derived presets change only what they say,
+//! and bad configs are refused naming the file, the key path and the reason.
+
+use std::path::PathBuf;
+
+use cojump::config::{key_paths, ConfigError, TaskConfig, DEFAULT_PRESET, PRESETS};
+use cojump::core::curriculum::CurriculaSettings;
+use cojump::core::task::env::EnvSettings;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn tmp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cojump-config-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn every_task_config_file_is_an_embedded_valid_preset() {
+    let mut files: Vec<String> = std::fs::read_dir(root().join("configs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with("scene-"))
+        .collect();
+    files.sort();
+    let mut names: Vec<String> = PRESETS.iter().map(|p| p.0.to_string()).collect();
+    names.sort();
+    assert_eq!(files, names, "configs/ and the embedded presets differ");
+    for (name, text) in PRESETS {
+        let on_disk = std::fs::read_to_string(root().join(format!("configs/{name}.toml"))).unwrap();
+        assert_eq!(on_disk, text);
+        let cfg = TaskConfig::preset(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(cfg.name, name, "a preset's name is its file name");
+        assert!(!cfg.description.is_empty(), "{name} has no description");
+    }
+    assert!(PRESETS.iter().any(|p| p.0 == DEFAULT_PRESET));
+}
+
+#[test]
+fn the_base_preset_spells_out_every_key_and_equals_the_defaults() {
+    let base = TaskConfig::preset("aliengo-go1-base").unwrap();
+    assert_eq!(base.env, EnvSettings::default());
+    assert_eq!(base.curriculum, CurriculaSettings::default());
+    assert_eq!(base.robots, cojump::config::RobotsConfig::default());
+    let text = PRESETS
+        .iter()
+        .find(|p| p.0 == "aliengo-go1-base")
+        .unwrap()
+        .1;
+    let file: toml::Table = toml::from_str(text).unwrap();
+    let all: toml::Table = toml::from_str(&TaskConfig::default().to_toml()).unwrap();
+    let missing: Vec<_> = key_paths(&all)
+        .difference(&key_paths(&file))
+        .cloned()
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "keys the base preset leaves out: {missing:?}"
+    );
+}
+
+/// Every key path where two configs differ.
+fn differences(a: &TaskConfig, b: &TaskConfig) -> Vec<String> {
+    let ta: toml::Table = toml::from_str(&a.to_toml()).unwrap();
+    let tb: toml::Table = toml::from_str(&b.to_toml()).unwrap();
+    let mut keys = key_paths(&ta);
+    keys.extend(key_paths(&tb));
+    let get = |t: &toml::Table, k: &str| -> Option<toml::Value> {
+        let mut v = toml::Value::Table(t.clone());
+        for part in k.split('.') {
+            v = v.as_table()?.get(part)?.clone();
+        }
+        Some(v)
+    };
+    keys.into_iter()
+        .filter(|k| get(&ta, k) != get(&tb, k))
+        .filter(|k| k != "name" && k != "description")
+        .collect()
+}
+
+#[test]
+fn derived_presets_change_only_what_they_state() {
+    let load = |n: &str| TaskConfig::preset(n).unwrap();
+    let cases: [(&str, &str, &[&str]); 6] = [
+        (
+            "ablation-no-gravity-curriculum",
+            "aliengo-go1-base",
+            &["curriculum.gravity.enabled"],
+        ),
+        (
+            "ablation-no-init-curriculum",
+            "aliengo-go1-base",
+            &["curriculum.initialization.enabled"],
+        ),
+        (
+            "aliengo-go2-finetune",
+            "aliengo-go1-base",
+            &[
+                "robots.jumper",
+                "curriculum.gravity.enabled",
+                "curriculum.target.enabled",
+                "curriculum.initialization.enabled",
+                "curriculum.delay.enabled",
+            ],
+        ),
+        (
+            "js01-go2-finetune",
+            "aliengo-go2-finetune",
+            &[
+                "robots.launcher",
+                "env.launcher.kp",
+                "env.launcher.kd",
+                "curriculum.target.enabled",
+                "curriculum.target.height_max",
+            ],
+        ),
+        (
+            "js01-go2-finetune-2m",
+            "js01-go2-finetune",
+            &["curriculum.target.height_max"],
+        ),
+        (
+            "flip",
+            "js01-go2-finetune",
+            &[
+                "env.success.require_flip",
+                "env.reward.launcher.jumper_pitch",
+                "env.reward.jumper.jumper_pitch",
+                "curriculum.target.enabled",
+                "curriculum.flip.enabled",
+            ],
+        ),
+    ];
+    for (name, base, want) in cases {
+        let mut got = differences(&load(name), &load(base));
+        got.sort();
+        let mut want: Vec<String> = want.iter().map(|s| s.to_string()).collect();
+        want.sort();
+        assert_eq!(got, want, "{name} vs {base}");
+    }
+    let js = load("js01-go2-finetune");
+    assert_eq!((js.env.launcher.kp, js.env.launcher.kd), (200.0, 5.0));
+    assert_eq!(js.curriculum.target.height_max, 1.6);
+    assert_eq!(
+        load("js01-go2-finetune-2m").curriculum.target.height_max,
+        2.0
+    );
+}
+
+fn refused(text: &str) -> String {
+    let dir = tmp_dir("bad");
+    let p = dir.join("bad.toml");
+    std::fs::write(&p, text).unwrap();
+    match TaskConfig::load(p.to_str().unwrap()) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(
+                msg.starts_with(&p.display().to_string()) || matches!(e, ConfigError::Cycle { .. }),
+                "{msg}"
+            );
+            msg
+        }
+    }
+}
+
+#[test]
+fn bad_configs_are_refused_with_the_key_path_and_reason() {
+    let cases: [(&str, &str, &str); 12] = [
+        (
+            "[env.jumper]\nkpp = 3.0\n",
+            "env.jumper.kpp",
+            "unknown field",
+        ),
+        ("[env.jumper]\nkp = -3.0\n", "env.jumper", "≥ 0"),
+        (
+            "[env.jumper]\nkp = \"stiff\"\n",
+            "env.jumper.kp",
+            "invalid type",
+        ),
+        ("[env]\nsubsteps = 0\n", "env.substeps", "≥ 1"),
+        (
+            "[env.randomization.kp_gain]\nmin = 1.2\nmax = 1.1\n",
+            "env.randomization.kp_gain",
+            "min 1.2 > max 1.1",
+        ),
+        (
+            "[env.randomization.static_friction]\nmin = -0.5\nmax = 1.0\n",
+            "env.randomization.static_friction",
+            "≥ 0",
+        ),
+        (
+            "[env.success]\nepisode_length = -1.0\n",
+            "env.success.episode_length",
+            "positive",
+        ),
+        (
+            "[curriculum.gravity]\nvalues = [9.81]\n",
+            "curriculum.gravity.values",
+            "one value per stage",
+        ),
+        (
+            "[curriculum.target]\nyaw_max_deg = 400.0\n",
+            "curriculum.target.yaw_max_deg",
+            "[0, 180]",
+        ),
+        ("[robots]\nlauncher = \"go1\"\n", "robots.launcher", "board"),
+        (
+            "[robots]\njumper = \"atlas\"\n",
+            "robots.jumper",
+            "neither an embedded robot",
+        ),
+        ("colour = \"blue\"\n", "colour", "unknown field"),
+    ];
+    for (text, key, reason) in cases {
+        let msg = refused(text);
+        assert!(
+            msg.contains(&format!(": {key}: ")) && msg.contains(reason),
+            "{text:?} gave {msg:?}, want key {key} and {reason:?}"
+        );
+    }
+    let msg = refused("[robots\n");
+    assert!(
+        msg.contains("invalid TOML") && msg.contains("line 1"),
+        "{msg}"
+    );
+    let msg = refused("extends = 3\n");
+    assert!(msg.contains("extends"), "{msg}");
+    assert!(matches!(
+        TaskConfig::load("no-such-preset-or-file"),
+        Err(ConfigError::NotFound { .. })
+    ));
+}
+
+#[test]
+fn extends_and_robot_paths_resolve_against_the_files_folder() {
+    let dir = tmp_dir("layers");
+    std::fs::create_dir_all(dir.join("robots")).unwrap();
+    std::fs::copy(
+        root().join("robots/go2.urdf"),
+        dir.join("robots/my-go2.urdf"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("mid.toml"),
+        "extends = \"aliengo-go1-base\"\n[robots]\njumper = \"robots/my-go2.urdf\"\n[env.jumper]\nkp = 35.0\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("top.toml"),
+        "name = \"top\"\nextends = \"mid.toml\"\n[env.jumper]\nkd = 1.0\n[env.reward.jumper]\nsuccess = 99.0\n",
+    )
+    .unwrap();
+    let cfg = TaskConfig::load(dir.join("top.toml").to_str().unwrap()).unwrap();
+    assert_eq!(cfg.name, "top");
+    assert_eq!((cfg.env.jumper.kp, cfg.env.jumper.kd), (35.0, 1.0));
+    assert_eq!(cfg.env.reward.jumper.success, 99.0);
+    // Untouched keys of a partly overridden table keep the base's values.
+    assert_eq!(
+        cfg.env.jumper.action_scale,
+        EnvSettings::default().jumper.action_scale
+    );
+    assert_eq!(
+        cfg.env.reward.launcher,
+        EnvSettings::default().reward.launcher
+    );
+    let (_, jumper) = cfg.models().unwrap();
+    assert_eq!(jumper.name, "go2");
+
+    std::fs::write(dir.join("a.toml"), "extends = \"b.toml\"\n").unwrap();
+    std::fs::write(dir.join("b.toml"), "extends = \"a.toml\"\n").unwrap();
+    match TaskConfig::load(dir.join("a.toml").to_str().unwrap()) {
+        Err(ConfigError::Cycle { chain }) => assert_eq!(chain.len(), 3, "{chain:?}"),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_resolved_toml_round_trips() {
+    for (name, _) in PRESETS {
+        let cfg = TaskConfig::preset(name).unwrap();
+        let again = TaskConfig::parse(&cfg.to_toml(), name, None).unwrap();
+        assert_eq!(again.env, cfg.env, "{name}");
+        assert_eq!(again.curriculum, cfg.curriculum, "{name}");
+        assert_eq!(again.robots, cfg.robots, "{name}");
+    }
+}
