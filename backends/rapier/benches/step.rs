@@ -1,0 +1,112 @@
+//! µs per physics step (one 5 ms substep of the paper's setup) of the rapier backend on the
+//! standard scenes, PD-held at rest, next to the native backend on the same scenes.
+//!
+//! `taskset -c 0 cargo bench -p cojump-rapier --bench step` (pinned to one core).
+
+use std::time::Instant;
+
+use cojump_core::actuator::PdController;
+use cojump_core::backend::{PhysicsBackend, Scene};
+use cojump_core::scenes::{cojump_stack, default_stance, hold_gains, standing};
+use cojump_core::{LegMap, Model};
+use cojump_native::NativeBackend;
+use cojump_rapier::{RapierBackend, RapierSettings};
+
+const DT: f64 = 0.005;
+
+fn robot(name: &str) -> Model {
+    let mut m = Model::from_urdf_file(format!(
+        "{}/../../robots/{name}.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("robot file");
+    m.set_armature_all(0.01).expect("armature");
+    m
+}
+
+/// Median µs per step over `reps` runs of `steps` PD-held steps (after a 1 s settle).
+fn time_steps(sim: &mut dyn PhysicsBackend, names: &[&str], steps: usize, reps: usize) -> f64 {
+    let pds: Vec<PdController> = (0..sim.num_robots())
+        .map(|r| {
+            let m = sim.model(r);
+            let (kp, kd) = hold_gains(names[r]);
+            let map = LegMap::new(m).expect("leg map");
+            let stance = default_stance(names[r]);
+            let mut target = vec![0.0; 12];
+            for s in 0..12 {
+                target[map.idx_v[s] - 6] = stance[s];
+            }
+            PdController::new(m, kp, kd, &target).expect("pd")
+        })
+        .collect();
+    let mut tau = vec![0.0; 12];
+    let mut run = |sim: &mut dyn PhysicsBackend, n: usize| {
+        for _ in 0..n {
+            for (r, pd) in pds.iter().enumerate() {
+                pd.torques(sim.q(r), sim.v(r), &mut tau);
+                sim.set_joint_torques(r, &tau).expect("torques");
+            }
+            sim.step(DT).expect("step");
+        }
+    };
+    run(sim, 200);
+    let mut times: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            run(sim, steps);
+            t.elapsed().as_secs_f64() * 1e6 / steps as f64
+        })
+        .collect();
+    times.sort_by(|a, b| a.total_cmp(b));
+    times[reps / 2]
+}
+
+fn main() {
+    let scenes: Vec<(&str, Vec<&str>, Scene)> = vec![
+        (
+            "go1 standing",
+            vec!["go1"],
+            standing(robot("go1"), &default_stance("go1")).expect("scene"),
+        ),
+        (
+            "aliengo + go1 stack",
+            vec!["aliengo", "go1"],
+            cojump_stack(
+                robot("aliengo"),
+                &default_stance("aliengo"),
+                robot("go1"),
+                &default_stance("go1"),
+                0.0,
+            )
+            .expect("scene"),
+        ),
+        (
+            "js01 + go2 stack",
+            vec!["js01", "go2"],
+            cojump_stack(
+                robot("js01"),
+                &default_stance("js01"),
+                robot("go2"),
+                &default_stance("go2"),
+                0.0,
+            )
+            .expect("scene"),
+        ),
+    ];
+    println!("| scene | rapier µs/step (4 substeps, default) | rapier µs/step (1 substep) | native µs/step | rapier contacts |");
+    println!("|---|---|---|---|---|");
+    for (name, names, scene) in &scenes {
+        let mut rapier = RapierBackend::new(scene).expect("rapier");
+        let tr = time_steps(&mut rapier, names, 400, 7);
+        let contacts = rapier.step(DT).expect("step").contacts;
+        let one = RapierSettings {
+            solver_iterations: 1,
+            ..RapierSettings::default()
+        };
+        let mut rapier1 = RapierBackend::with_settings(scene, one).expect("rapier");
+        let tr1 = time_steps(&mut rapier1, names, 400, 7);
+        let mut native = NativeBackend::new(scene).expect("native");
+        let tn = time_steps(&mut native, names, 400, 7);
+        println!("| {name} | {tr:.1} | {tr1:.1} | {tn:.1} | {contacts} |");
+    }
+}
