@@ -243,7 +243,7 @@ fn open(spec: &str, base: Option<&Path>) -> Result<(String, Origin), ConfigError
 }
 
 /// `over` merged into `base`: tables recursively, anything else replaced.
-fn merge(base: &mut toml::Table, over: toml::Table) {
+pub fn merge(base: &mut toml::Table, over: toml::Table) {
     for (k, v) in over {
         match (base.get_mut(&k), v) {
             (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),

@@ -46,6 +46,67 @@ enum Command {
         #[arg(long, default_value = "fast")]
         solver: String,
     },
+    /// Train MAPPO on a task config (default: the Aliengo–Go1 base preset); Ctrl-C saves.
+    Train {
+        /// Config file, or the name of an embedded preset (see configs/).
+        #[arg(long, default_value = cojump::config::DEFAULT_PRESET)]
+        config: String,
+        /// Physics backend.
+        #[arg(long, default_value = "native")]
+        backend: String,
+        /// Parallel envs (overrides train.envs).
+        #[arg(long)]
+        envs: Option<usize>,
+        /// Threads for the envs and the matmuls.
+        #[arg(long, default_value_t = 2)]
+        threads: usize,
+        /// Run directory (default runs/<config>-seed<S>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Total iterations (overrides train.iterations).
+        #[arg(long)]
+        iterations: Option<u64>,
+        /// Continue the run in this directory.
+        #[arg(long)]
+        resume: Option<PathBuf>,
+        /// Seed of envs, networks and sampling.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// No per-iteration progress lines.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Evaluate a run's policies on the full task: the paper's comparison-table columns.
+    Eval {
+        /// Run directory (from `cojump train`).
+        #[arg(long)]
+        checkpoint: PathBuf,
+        /// Episodes per seed.
+        #[arg(long, default_value_t = 32)]
+        episodes: usize,
+        /// Seeds (mean ± std over seeds).
+        #[arg(long, default_value_t = 3)]
+        seeds: u64,
+        /// Env threads.
+        #[arg(long, default_value_t = 2)]
+        threads: usize,
+        /// Physics backend.
+        #[arg(long, default_value = "native")]
+        backend: String,
+        /// Print JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Export a run's actors and normalisers for deployment (launcher.cjpol, jumper.cjpol,
+    /// policy.json).
+    Export {
+        /// Run directory (from `cojump train`).
+        #[arg(long)]
+        checkpoint: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Describe a task config (sizes, layouts, reward terms and weights, curricula,
     /// randomisation) as JSON; with --toml, print the fully resolved config instead.
     Task {
@@ -131,6 +192,43 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             );
             Ok(None)
         }
+        Command::Train {
+            config,
+            backend,
+            envs,
+            threads,
+            out,
+            iterations,
+            resume,
+            seed,
+            quiet,
+        } => {
+            native_only(&backend)?;
+            let args = cli::train::TrainArgs {
+                config,
+                envs,
+                threads,
+                out,
+                iterations,
+                resume,
+                seed,
+                quiet,
+            };
+            cli::train::train(&args).map(|_| None)
+        }
+        Command::Eval {
+            checkpoint,
+            episodes,
+            seeds,
+            threads,
+            backend,
+            json,
+        } => {
+            native_only(&backend)?;
+            let doc = cli::train::eval(&checkpoint, episodes, seeds, threads, json)?;
+            Ok(json.then_some(doc))
+        }
+        Command::Export { checkpoint, out } => cli::train::export(&checkpoint, &out).map(Some),
         Command::Task { config, toml } => {
             let cfg = load_config(&config)?;
             if toml {
@@ -184,6 +282,15 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             let doc = cli::bench::run(&backend, &solver, substeps, repetitions, json)?;
             Ok(json.then_some(doc))
         }
+    }
+}
+
+fn native_only(backend: &str) -> Result<(), CliError> {
+    match backend {
+        "native" => Ok(()),
+        other => Err(CliError(format!(
+            "--backend {other}: training and evaluation run on the native backend in this build"
+        ))),
     }
 }
 

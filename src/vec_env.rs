@@ -1,4 +1,5 @@
-//! A vectorised Co-jump environment: `N` independent [`CojumpEnv`]s on the native backend,
+//! A vectorised Co-jump environment: `N` independent [`CojumpEnv`]s on any physics backend
+//! (the native one by default, [`VecEnv::new`]; any other with [`VecEnv::with_factory`]),
 //! stepped in parallel on a rayon thread pool owned by the [`VecEnv`].
 //!
 //! * **Seeding.** Env `i` is built with the caller's seed and `env_index = i`, so every env has
@@ -23,7 +24,7 @@
 
 use std::fmt;
 
-use cojump_core::backend::{BackendError, Scene};
+use cojump_core::backend::{BackendError, PhysicsBackend, Scene};
 use cojump_core::curriculum::TaskParams;
 use cojump_core::metrics::EpisodeMetrics;
 use cojump_core::task::env::{CojumpEnv, EnvError, EnvSettings};
@@ -232,9 +233,9 @@ struct Slot<'a> {
 }
 
 impl Slot<'_> {
-    fn write_reset(
+    fn write_reset<B: PhysicsBackend>(
         &mut self,
-        env: &mut CojumpEnv<NativeBackend>,
+        env: &mut CojumpEnv<B>,
         params: &TaskParams,
     ) -> Result<(), EnvError> {
         let (ol, oj, s) = env.reset(params)?;
@@ -254,9 +255,9 @@ impl Slot<'_> {
         Ok(())
     }
 
-    fn write_step(
+    fn write_step<B: PhysicsBackend>(
         &mut self,
-        env: &mut CojumpEnv<NativeBackend>,
+        env: &mut CojumpEnv<B>,
         params: &TaskParams,
         action_l: &[f32; ACTION_DIM],
         action_j: &[f32; ACTION_DIM],
@@ -290,16 +291,16 @@ impl Slot<'_> {
     }
 }
 
-/// `N` Co-jump envs on the native backend, stepped in parallel with auto-reset.
-pub struct VecEnv {
-    envs: Vec<CojumpEnv<NativeBackend>>,
+/// `N` Co-jump envs on backend `B` (native by default), stepped in parallel with auto-reset.
+pub struct VecEnv<B: PhysicsBackend = NativeBackend> {
+    envs: Vec<CojumpEnv<B>>,
     params: TaskParams,
     pool: rayon::ThreadPool,
     output: BatchOutput,
     errors: Vec<Option<EnvError>>,
 }
 
-impl fmt::Debug for VecEnv {
+impl<B: PhysicsBackend> fmt::Debug for VecEnv<B> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("VecEnv")
             .field("num_envs", &self.envs.len())
@@ -313,10 +314,11 @@ fn native_factory(scene: &Scene) -> Result<NativeBackend, BackendError> {
     NativeBackend::new(scene)
 }
 
-impl VecEnv {
-    /// `num_envs` envs of `launcher` and `jumper` with `settings`, env `i` seeded by
-    /// `(seed, env_index = i)`, stepped on a pool of `num_threads` threads. Task parameters
-    /// start at [`TaskParams::default`]; call [`Self::reset_all`] before [`Self::step`].
+impl VecEnv<NativeBackend> {
+    /// `num_envs` envs of `launcher` and `jumper` with `settings` on the native backend, env
+    /// `i` seeded by `(seed, env_index = i)`, stepped on a pool of `num_threads` threads. Task
+    /// parameters start at [`TaskParams::default`]; call [`Self::reset_all`] before
+    /// [`Self::step`].
     pub fn new(
         launcher: &Model,
         jumper: &Model,
@@ -325,6 +327,32 @@ impl VecEnv {
         seed: u64,
         num_threads: usize,
     ) -> Result<Self, VecEnvError> {
+        Self::with_factory(
+            launcher,
+            jumper,
+            settings,
+            num_envs,
+            seed,
+            num_threads,
+            native_factory,
+        )
+    }
+}
+
+impl<B: PhysicsBackend + Send> VecEnv<B> {
+    /// As [`VecEnv::new`], on the backend `factory` builds (called at every env's reset).
+    pub fn with_factory<F>(
+        launcher: &Model,
+        jumper: &Model,
+        settings: &EnvSettings,
+        num_envs: usize,
+        seed: u64,
+        num_threads: usize,
+        factory: F,
+    ) -> Result<Self, VecEnvError>
+    where
+        F: Fn(&Scene) -> Result<B, BackendError> + Clone + Send + Sync + 'static,
+    {
         if num_envs == 0 {
             return Err(VecEnvError::Empty("num_envs"));
         }
@@ -340,7 +368,7 @@ impl VecEnv {
                 CojumpEnv::new(
                     launcher.clone(),
                     jumper.clone(),
-                    native_factory,
+                    factory.clone(),
                     settings.clone(),
                     seed,
                     i as u64,
@@ -379,7 +407,7 @@ impl VecEnv {
     }
 
     /// Env `i`.
-    pub fn env(&self, i: usize) -> &CojumpEnv<NativeBackend> {
+    pub fn env(&self, i: usize) -> &CojumpEnv<B> {
         &self.envs[i]
     }
 

@@ -47,7 +47,7 @@
 
 use crate::error::{CoreError, Result};
 use alloc::format;
-use alloc::string::String;
+use alloc::string::{String, ToString};
 use alloc::vec;
 use alloc::vec::Vec;
 use core::f64::consts::{FRAC_PI_2, PI};
@@ -148,10 +148,10 @@ impl Default for TaskParams {
 
 /// One stage advance, for the trainer's log.
 #[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Transition {
     /// [`Curriculum::name`] of the curriculum that advanced.
-    pub curriculum: &'static str,
+    pub curriculum: String,
     /// Stage before.
     pub from_stage: usize,
     /// Stage after.
@@ -312,7 +312,7 @@ impl Progress {
         self.stage += 1;
         self.phase_start = *stats;
         Transition {
-            curriculum,
+            curriculum: curriculum.to_string(),
             from_stage,
             to_stage: self.stage,
             at_timesteps: stats.timesteps,

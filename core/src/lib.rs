@@ -32,6 +32,8 @@ pub mod legs;
 pub mod math;
 pub mod metrics;
 pub mod model;
+/// Deployment inference: the `Policy` trait and the exported MLP actor with its normaliser.
+pub mod policy;
 pub mod randomization;
 pub mod rnea;
 pub mod scenes;

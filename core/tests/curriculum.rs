@@ -429,7 +429,7 @@ fn full_run_to_ten_million_steps() {
     }
     let got: Vec<(&str, usize, u64)> = log
         .iter()
-        .map(|t| (t.curriculum, t.to_stage, t.at_timesteps))
+        .map(|t| (t.curriculum.as_str(), t.to_stage, t.at_timesteps))
         .collect();
     assert_eq!(got, expected_log());
     for t in &log {
@@ -449,7 +449,7 @@ fn parallel_mode_runs_all_from_the_start() {
     let mut set = CurriculumSet::new(s).unwrap();
     let log = run(&mut set, 0, 12_500, 1);
     // 25k successes at t = 12 500: every success-driven curriculum advances at once.
-    let names: Vec<&str> = log.iter().map(|t| t.curriculum).collect();
+    let names: Vec<&str> = log.iter().map(|t| t.curriculum.as_str()).collect();
     assert_eq!(names, ["target", "initialization", "delay", "flip"]);
     assert!(log.iter().all(|t| t.at_timesteps == 12_500));
 }

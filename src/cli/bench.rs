@@ -1,7 +1,8 @@
-//! `cojump bench [--backend NAME] [--solver fast|clarabel] [--json]`: the standard scenes —
-//! Go1 standing alone, the Co-jump stack at rest (Go1 on Aliengo's board), the jumper dropped
-//! 0.2 m onto the board (reset every second) — with µs per 5 ms substep (median over
-//! repetitions) and contact counts.
+//! `cojump bench [--backend NAME[,NAME…]] [--solver fast|clarabel] [--json]`: the standard
+//! scenes — Go1 standing alone, the Co-jump stack at rest (Go1 on Aliengo's board), the jumper
+//! dropped 0.2 m onto the board (reset every second) — with µs per 5 ms substep (median over
+//! repetitions) and contact counts. Backends: `native` (default build), `mujoco` (feature
+//! `mujoco`); a comma-separated list times each on the same scenes in one run.
 
 use std::time::Instant;
 
@@ -140,6 +141,7 @@ pub fn time_scene(
 }
 
 /// Builds a backend by name and solver.
+#[cfg_attr(not(feature = "native"), allow(unused_variables))]
 pub fn backend_factory(backend: &str, solver: &str) -> Result<BackendFactory, CliError> {
     match backend {
         #[cfg(feature = "native")]
@@ -169,19 +171,96 @@ pub fn backend_factory(backend: &str, solver: &str) -> Result<BackendFactory, Cl
                 Ok(Box::new(b) as Box<dyn PhysicsBackend>)
             }))
         }
+        #[cfg(feature = "mujoco")]
+        "mujoco" => {
+            if solver != "fast" {
+                return Err(CliError(format!(
+                    "--solver {solver}: applies to the native backend only (MuJoCo uses its own)"
+                )));
+            }
+            Ok(Box::new(|scene: &Scene| {
+                let b = cojump_mujoco::MujocoBackend::new(scene)
+                    .map_err(|e| CliError(format!("mujoco: {e}")))?;
+                Ok(Box::new(b) as Box<dyn PhysicsBackend>)
+            }))
+        }
+        #[cfg(not(feature = "mujoco"))]
+        "mujoco" => Err(CliError(
+            "--backend mujoco: this binary was built without the MuJoCo backend; build it with \
+             `eval \"$(bash scripts/setup-mujoco.sh)\" && cargo build --release --features mujoco`"
+                .into(),
+        )),
+        #[cfg(feature = "rapier")]
+        "rapier" => {
+            if solver != "fast" {
+                return Err(CliError(format!(
+                    "--solver {solver}: applies to the native backend only (rapier uses its own)"
+                )));
+            }
+            Ok(Box::new(|scene: &Scene| {
+                let b = cojump_rapier::RapierBackend::new(scene)
+                    .map_err(|e| CliError(format!("rapier: {e}")))?;
+                Ok(Box::new(b) as Box<dyn PhysicsBackend>)
+            }))
+        }
+        #[cfg(not(feature = "rapier"))]
+        "rapier" => Err(CliError(
+            "--backend rapier: this binary was built without the rapier backend; build it with              `cargo build --release --features rapier`"
+                .into(),
+        )),
         other => Err(CliError(format!(
             "--backend {other}: not available in this build (built: {})",
-            if cfg!(feature = "native") {
-                "native"
-            } else {
-                "none"
-            }
+            built_backends()
         ))),
     }
 }
 
+/// The backends compiled into this binary, comma-separated.
+pub fn built_backends() -> String {
+    let mut b: Vec<&str> = Vec::new();
+    if cfg!(feature = "native") {
+        b.push("native");
+    }
+    if cfg!(feature = "mujoco") {
+        b.push("mujoco");
+    }
+    if cfg!(feature = "rapier") {
+        b.push("rapier");
+    }
+    if b.is_empty() {
+        "none".into()
+    } else {
+        b.join(", ")
+    }
+}
+
 /// Runs the benchmark and returns the JSON document (and prints a table unless `json`).
+/// `backend` may list several backends separated by commas: each is timed on the same
+/// scenes, and the document is `{"runs": [one document per backend]}`.
 pub fn run(
+    backend: &str,
+    solver: &str,
+    substeps: usize,
+    reps: usize,
+    json_out: bool,
+) -> Result<Value, CliError> {
+    if backend.contains(',') {
+        let names: Vec<&str> = backend.split(',').map(str::trim).collect();
+        // Refuse an unknown or unbuilt name before timing anything.
+        for n in &names {
+            let _ = backend_factory(n, solver)?;
+        }
+        let runs = names
+            .iter()
+            .map(|n| run_one(n, solver, substeps, reps, json_out))
+            .collect::<Result<Vec<_>, _>>()?;
+        return Ok(json!({ "runs": runs }));
+    }
+    run_one(backend, solver, substeps, reps, json_out)
+}
+
+/// Times one backend on the standard scenes.
+fn run_one(
     backend: &str,
     solver: &str,
     substeps: usize,
@@ -220,4 +299,26 @@ pub fn run(
             "contacts_max": r.contacts_max,
         })).collect::<Vec<_>>(),
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mujoco_backend_is_built_or_named_with_its_feature() {
+        let r = backend_factory("mujoco", "fast");
+        if cfg!(feature = "mujoco") {
+            assert!(r.is_ok());
+            let e = backend_factory("mujoco", "clarabel").err().unwrap().0;
+            assert!(e.contains("native backend only"), "{e}");
+        } else {
+            let e = r.err().unwrap().0;
+            assert!(
+                e.contains("--features mujoco") && e.contains("setup-mujoco.sh"),
+                "{e}"
+            );
+        }
+        assert!(built_backends().contains("native") == cfg!(feature = "native"));
+    }
 }

@@ -7,6 +7,8 @@ pub mod dynamics;
 pub mod rollout;
 pub mod sim;
 pub mod task;
+#[cfg(feature = "native")]
+pub mod train;
 
 use std::fmt;
 

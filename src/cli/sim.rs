@@ -352,6 +352,12 @@ pub fn simulate(
 
 /// Writes `text` to `path` atomically: a temporary file in the same folder, then a rename.
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
+    write_atomic_bytes(path, text.as_bytes())
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename,
+/// so that a crash never leaves a half-written file.
+pub fn write_atomic_bytes(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
@@ -364,7 +370,7 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), CliError> {
         name.to_string_lossy(),
         std::process::id()
     ));
-    std::fs::write(&tmp, text).map_err(|e| err(&tmp, e))?;
+    std::fs::write(&tmp, bytes).map_err(|e| err(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         err(path, e)

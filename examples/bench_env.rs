@@ -1,0 +1,273 @@
+//! Benchmark of the Co-jump environment with random actions: policy steps per second at 64 and
+//! 1024 envs on 1 and 2 threads, memory per env, and where one thread's time goes (physics
+//! substeps, the per-episode world rebuild, task code).
+//!
+//! ```text
+//! taskset -c 0 cargo run --release --example bench_env         # 1-thread figures
+//! taskset -c 0,1 cargo run --release --example bench_env       # 1 and 2 threads
+//! cargo run --release --example bench_env -- --quick           # a short smoke run
+//! ```
+//!
+//! The split wraps the native backend in a [`PhysicsBackend`] that times its `step` calls and
+//! times the factory (the world rebuilt at every reset); the task share is the rest of
+//! `CojumpEnv::step` (actuators, phases, rewards, metrics, observations).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+use cojump::config::TaskConfig;
+use cojump::core::backend::{
+    BackendError, ContactReport, DynamicsParams, PhysicsBackend, Scene, StepStats,
+};
+use cojump::core::curriculum::TaskParams;
+use cojump::core::randomization::EpisodeRng;
+use cojump::core::spatial::{Force, Vec3};
+use cojump::core::task::env::CojumpEnv;
+use cojump::core::task::observation::ACTION_DIM;
+use cojump::core::Model;
+use cojump::native::NativeBackend;
+use cojump::vec_env::VecEnv;
+
+/// Counts live heap bytes, for memory per env.
+struct Counting;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        LIVE.fetch_add(l.size(), Ordering::Relaxed);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        LIVE.fetch_sub(l.size(), Ordering::Relaxed);
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        LIVE.fetch_add(n, Ordering::Relaxed);
+        LIVE.fetch_sub(l.size(), Ordering::Relaxed);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static ALLOC: Counting = Counting;
+
+/// The native backend with its `step` time accumulated into a shared counter (ns).
+struct Timed {
+    inner: NativeBackend,
+    ns: Arc<AtomicU64>,
+}
+
+impl PhysicsBackend for Timed {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+    fn num_robots(&self) -> usize {
+        self.inner.num_robots()
+    }
+    fn model(&self, r: usize) -> &Model {
+        self.inner.model(r)
+    }
+    fn robot_name(&self, r: usize) -> &str {
+        self.inner.robot_name(r)
+    }
+    fn q(&self, r: usize) -> &[f64] {
+        self.inner.q(r)
+    }
+    fn v(&self, r: usize) -> &[f64] {
+        self.inner.v(r)
+    }
+    fn set_state(&mut self, r: usize, q: &[f64], v: &[f64]) -> Result<(), BackendError> {
+        self.inner.set_state(r, q, v)
+    }
+    fn set_gravity(&mut self, g: Vec3) {
+        self.inner.set_gravity(g)
+    }
+    fn set_dynamics_params(&mut self, r: usize, p: &DynamicsParams) -> Result<(), BackendError> {
+        self.inner.set_dynamics_params(r, p)
+    }
+    fn set_joint_torques(&mut self, r: usize, tau: &[f64]) -> Result<(), BackendError> {
+        self.inner.set_joint_torques(r, tau)
+    }
+    fn set_base_wrench(&mut self, r: usize, w: &Force) -> Result<(), BackendError> {
+        self.inner.set_base_wrench(r, w)
+    }
+    fn step(&mut self, dt: f64) -> Result<StepStats, BackendError> {
+        let t = Instant::now();
+        let out = self.inner.step(dt);
+        self.ns
+            .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        out
+    }
+    fn contacts(&self, r: usize) -> &ContactReport {
+        self.inner.contacts(r)
+    }
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+}
+
+fn random_actions(rngs: &mut [EpisodeRng], out: &mut [[f32; ACTION_DIM]]) {
+    for (r, a) in rngs.iter_mut().zip(out.iter_mut()) {
+        *a = std::array::from_fn(|_| r.uniform(-1.0, 1.0) as f32);
+    }
+}
+
+/// Policy steps per second of a `VecEnv` of `n` envs on `threads` threads.
+fn throughput(
+    cfg: &TaskConfig,
+    l: &Model,
+    j: &Model,
+    n: usize,
+    threads: usize,
+    steps: usize,
+) -> f64 {
+    let mut venv = VecEnv::new(l, j, &cfg.env, n, 1, threads).expect("vec env");
+    let params = TaskParams::default();
+    venv.reset_all(&params).expect("reset");
+    let mut rngs: Vec<EpisodeRng> = (0..n).map(|i| EpisodeRng::new(9, i as u64, 0)).collect();
+    let mut al = vec![[0.0f32; ACTION_DIM]; n];
+    let mut aj = vec![[0.0f32; ACTION_DIM]; n];
+    // Warm-up: past the first episode starts.
+    for _ in 0..5 {
+        random_actions(&mut rngs, &mut al);
+        random_actions(&mut rngs, &mut aj);
+        venv.step(&al, &aj).expect("step");
+    }
+    let t = Instant::now();
+    for _ in 0..steps {
+        random_actions(&mut rngs, &mut al);
+        random_actions(&mut rngs, &mut aj);
+        venv.step(&al, &aj).expect("step");
+    }
+    (n * steps) as f64 / t.elapsed().as_secs_f64()
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let cfg = TaskConfig::preset("aliengo-go1-base").expect("preset");
+    let (l, j) = cfg.models().expect("models");
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+
+    // Memory per env: live heap bytes of a VecEnv of 256 envs (after its first reset, so that
+    // the per-episode world is built), divided by 256.
+    let before = LIVE.load(Ordering::Relaxed);
+    let mut venv = VecEnv::new(&l, &j, &cfg.env, 256, 1, 1).expect("vec env");
+    venv.reset_all(&TaskParams::default()).expect("reset");
+    let per_env = (LIVE.load(Ordering::Relaxed) - before) as f64 / 256.0;
+    drop(venv);
+
+    // One thread's split, on 16 envs stepped one after another.
+    let ns = Arc::new(AtomicU64::new(0));
+    let reset_ns = Arc::new(AtomicU64::new(0));
+    let mut envs: Vec<CojumpEnv<Timed>> = (0..16)
+        .map(|i| {
+            let ns = ns.clone();
+            let reset_ns = reset_ns.clone();
+            CojumpEnv::new(
+                l.clone(),
+                j.clone(),
+                move |s: &Scene| {
+                    let t = Instant::now();
+                    let inner = NativeBackend::new(s)?;
+                    reset_ns.fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
+                    Ok(Timed {
+                        inner,
+                        ns: ns.clone(),
+                    })
+                },
+                cfg.env.clone(),
+                1,
+                i,
+            )
+            .expect("env")
+        })
+        .collect();
+    let params = TaskParams::default();
+    for e in &mut envs {
+        e.reset(&params).expect("reset");
+    }
+    let mut rng = EpisodeRng::new(3, 0, 0);
+    let split_steps = if quick { 100 } else { 1500 };
+    ns.store(0, Ordering::Relaxed);
+    reset_ns.store(0, Ordering::Relaxed);
+    let mut reset_total = 0u64;
+    let mut resets = 0u64;
+    let t = Instant::now();
+    for _ in 0..split_steps {
+        for e in &mut envs {
+            let al: [f32; 12] = std::array::from_fn(|_| rng.uniform(-1.0, 1.0) as f32);
+            let aj: [f32; 12] = std::array::from_fn(|_| rng.uniform(-1.0, 1.0) as f32);
+            let o = e.step(&al, &aj).expect("step");
+            if o.terminated || o.truncated {
+                let r = Instant::now();
+                e.reset(&params).expect("reset");
+                reset_total += r.elapsed().as_nanos() as u64;
+                resets += 1;
+            }
+        }
+    }
+    let total = t.elapsed().as_nanos() as f64;
+    let steps = (split_steps * envs.len()) as f64;
+    let physics = ns.load(Ordering::Relaxed) as f64;
+    let rebuild = reset_ns.load(Ordering::Relaxed) as f64;
+    let reset_other = reset_total as f64 - rebuild;
+    let task = total - physics - reset_total as f64;
+
+    println!("# Co-jump env, Aliengo–Go1, random actions in [-1, 1], native backend ({cores} cores seen)");
+    println!();
+    println!("| envs | threads | policy steps/s | µs per env step |");
+    println!("|---:|---:|---:|---:|");
+    let sizes: &[usize] = if quick { &[64] } else { &[64, 1024] };
+    for &n in sizes {
+        for threads in [1, 2] {
+            if threads > cores {
+                println!("| {n} | {threads} | (only {cores} core) | |");
+                continue;
+            }
+            let steps = if quick { 20 } else { (64_000 / n).max(60) };
+            let sps = throughput(&cfg, &l, &j, n, threads, steps);
+            println!(
+                "| {n} | {threads} | {sps:.0} | {:.1} |",
+                1e6 / sps * threads as f64
+            );
+        }
+    }
+    println!();
+    println!(
+        "memory per env: {:.1} KiB (live heap of 256 envs after reset / 256)",
+        per_env / 1024.0
+    );
+    println!();
+    println!(
+        "one thread, {} env steps ({} episode resets): {:.1} µs per env step",
+        steps as u64,
+        resets,
+        total / steps / 1e3
+    );
+    println!("| share | µs per env step | % |");
+    println!("|---|---:|---:|");
+    for (name, ns) in [
+        ("physics (4 substeps: dynamics, contacts, solver)", physics),
+        (
+            "episode reset: world rebuild (backend construction)",
+            rebuild,
+        ),
+        (
+            "episode reset: randomisation, placement, commands",
+            reset_other,
+        ),
+        (
+            "task code (PD, phases, rewards, metrics, observations)",
+            task,
+        ),
+    ] {
+        println!(
+            "| {name} | {:.2} | {:.1} |",
+            ns / steps / 1e3,
+            100.0 * ns / total
+        );
+    }
+}

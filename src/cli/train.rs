@@ -1,0 +1,465 @@
+//! `cojump train`, `cojump eval`, `cojump export`: MAPPO (or IPPO) on the Co-jump task.
+//!
+//! A run directory holds `config.toml` (the fully resolved task config, `[train]` included),
+//! `checkpoint.safetensors` (weights, optimiser, scalers, RNG, counters and — in the metadata's
+//! `extra` — the curricula and training statistics), `train.csv` (one line per iteration) and
+//! `progress.json` (the latest line, for scripts). Every file is written atomically.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+use cojump_core::metrics::{Aggregate, EpisodeMetrics};
+use cojump_core::policy::{MlpPolicy, Policy};
+use cojump_core::task::observation::ACTION_DIM;
+use cojump_core::task::reward::RewardTerms;
+use cojump_trainers::{MultiAgentVecEnv, PpoConfig, Trainer};
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+
+use super::rollout::{stage_params, Stage};
+use super::sim::write_atomic;
+use super::CliError;
+use crate::config::TaskConfig;
+use crate::train::{CojumpTraining, EnvCheckpoint};
+use crate::vec_env::VecEnv;
+
+/// The `[train]` section of a task config.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainSettings {
+    /// Parallel envs (the batch: `envs × ppo.rollout` samples per iteration).
+    pub envs: usize,
+    /// Iterations (rollout + update) to run.
+    pub iterations: u64,
+    /// Write a checkpoint every this many iterations (and at the end, and on Ctrl-C).
+    pub checkpoint_every: u64,
+    /// The PPO hyper-parameters (`[train.ppo]`; every key optional, defaults = the paper).
+    pub ppo: toml::Table,
+}
+
+impl Default for TrainSettings {
+    fn default() -> Self {
+        TrainSettings {
+            envs: 64,
+            iterations: 3000,
+            checkpoint_every: 50,
+            ppo: toml::Table::new(),
+        }
+    }
+}
+
+impl TrainSettings {
+    /// Reads `cfg.train`, checking every key.
+    pub fn from_config(cfg: &TaskConfig) -> Result<(Self, PpoConfig), CliError> {
+        let s: TrainSettings =
+            serde_path_to_error::deserialize(toml::Value::Table(cfg.train.clone()))
+                .map_err(|e| CliError(format!("train.{}: {}", e.path(), e.inner().message())))?;
+        if s.envs == 0 || s.iterations == 0 || s.checkpoint_every == 0 {
+            return Err(CliError(
+                "train.envs, train.iterations and train.checkpoint_every must be ≥ 1".into(),
+            ));
+        }
+        let mut base: toml::Table = toml::from_str(
+            &toml::to_string(&PpoConfig::default())
+                .map_err(|e| CliError(format!("PPO defaults: {e}")))?,
+        )
+        .map_err(|e| CliError(format!("PPO defaults: {e}")))?;
+        // PpoConfig itself accepts unknown keys; a typo must not silently train defaults.
+        if let Some(k) = s.ppo.keys().find(|k| !base.contains_key(*k)) {
+            let known: Vec<&str> = base.keys().map(String::as_str).collect();
+            return Err(CliError(format!(
+                "train.ppo.{k}: unknown field `{k}`, expected one of {}",
+                known.join(", ")
+            )));
+        }
+        crate::config::merge(&mut base, s.ppo.clone());
+        let ppo: PpoConfig = serde_path_to_error::deserialize(toml::Value::Table(base))
+            .map_err(|e| CliError(format!("train.ppo.{}: {}", e.path(), e.inner().message())))?;
+        ppo.validate()
+            .map_err(|e| CliError(format!("train.ppo: {e}")))?;
+        Ok((s, ppo))
+    }
+}
+
+/// Options of `cojump train`.
+#[derive(Debug, Clone)]
+pub struct TrainArgs {
+    /// Config file or preset.
+    pub config: String,
+    /// Override of `train.envs`.
+    pub envs: Option<usize>,
+    /// Env threads (and matmul threads).
+    pub threads: usize,
+    /// Run directory.
+    pub out: Option<PathBuf>,
+    /// Override of `train.iterations` (total, counting resumed ones).
+    pub iterations: Option<u64>,
+    /// Resume from this run directory.
+    pub resume: Option<PathBuf>,
+    /// Seed (envs, networks, sampling).
+    pub seed: u64,
+    /// Print nothing per iteration.
+    pub quiet: bool,
+}
+
+const CHECKPOINT: &str = "checkpoint.safetensors";
+
+fn csv_header() -> String {
+    let mut h = String::from(
+        "iteration,samples,timesteps,successes,episodes,success_rate,peak_jumper_height,target_error,mean_height_diff,power_launcher,power_jumper,curriculum_stages,gravity,target_height_max,target_yaw_max",
+    );
+    for robot in ["launcher", "jumper"] {
+        for t in RewardTerms::NAMES {
+            h.push_str(&format!(",{robot}_{t}"));
+        }
+    }
+    h.push(',');
+    h.push_str(&cojump_trainers::IterStats::csv_header(2));
+    h
+}
+
+fn fmt_opt(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x}")
+    } else {
+        String::new()
+    }
+}
+
+/// Appends `line` to `path` (the CSV log grows by whole lines).
+fn append_line(path: &Path, line: &str) -> Result<(), CliError> {
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(|e| CliError(format!("{}: {e}", path.display())))?;
+    writeln!(f, "{line}").map_err(|e| CliError(format!("{}: {e}", path.display())))
+}
+
+fn save(trainer: &Trainer, env: &CojumpTraining, dir: &Path) -> Result<(), CliError> {
+    let extra = serde_json::to_value(env.checkpoint_state())
+        .map_err(|e| CliError(format!("checkpoint state: {e}")))?;
+    trainer
+        .save(dir.join(CHECKPOINT), &extra)
+        .map_err(|e| CliError(e.to_string()))
+}
+
+/// Runs `cojump train`; returns the final progress record.
+pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
+    let (cfg, dir) = match &args.resume {
+        Some(dir) => {
+            let p = dir.join("config.toml");
+            let cfg = TaskConfig::load(p.to_str().unwrap_or_default())
+                .map_err(|e| CliError(e.to_string()))?;
+            (cfg, dir.clone())
+        }
+        None => {
+            let cfg = TaskConfig::load(&args.config).map_err(|e| CliError(e.to_string()))?;
+            let dir = args
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from(format!("runs/{}-seed{}", cfg.name, args.seed)));
+            (cfg, dir)
+        }
+    };
+    let (mut settings, mut ppo) = TrainSettings::from_config(&cfg)?;
+    if let Some(n) = args.envs {
+        settings.envs = n;
+    }
+    if let Some(n) = args.iterations {
+        settings.iterations = n;
+    }
+    if args.threads == 0 {
+        return Err(CliError("--threads must be ≥ 1".into()));
+    }
+    ppo.seed = args.seed;
+    ppo.threads = args.threads;
+    std::fs::create_dir_all(&dir).map_err(|e| CliError(format!("{}: {e}", dir.display())))?;
+
+    let mut env = CojumpTraining::new(&cfg, settings.envs, args.seed, args.threads)
+        .map_err(|e| CliError(e.to_string()))?;
+    let csv = dir.join("train.csv");
+    let mut trainer = if args.resume.is_some() {
+        let (t, extra) = Trainer::from_checkpoint(dir.join(CHECKPOINT), &env, args.threads)
+            .map_err(|e| CliError(e.to_string()))?;
+        let ck: EnvCheckpoint = serde_json::from_value(extra).map_err(|e| {
+            CliError(format!(
+                "{}: env state: {e}",
+                dir.join(CHECKPOINT).display()
+            ))
+        })?;
+        env.restore(ck).map_err(|e| CliError(e.to_string()))?;
+        t
+    } else {
+        let mut resolved = cfg.clone();
+        resolved
+            .train
+            .insert("envs".into(), toml::Value::Integer(settings.envs as i64));
+        write_atomic(&dir.join("config.toml"), &resolved.to_toml())?;
+        write_atomic(&csv, &format!("{}\n", csv_header()))?;
+        env.reset().map_err(|e| CliError(e.to_string()))?;
+        Trainer::new(ppo, &env).map_err(|e| CliError(e.to_string()))?
+    };
+
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second Ctrl-C while saving is ignored; the handler only raises the flag.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
+    }
+    let started = Instant::now();
+    let first = trainer.iteration();
+    let mut last = json!({});
+    while trainer.iteration() < settings.iterations && !stop.load(Ordering::SeqCst) {
+        let st = trainer
+            .iterate(&mut env)
+            .map_err(|e| CliError(e.to_string()))?;
+        let summary = env.take_summary();
+        let agg = summary.aggregate();
+        let terms = summary.mean_terms();
+        let stats = *env.stats();
+        let params = env.curricula().params();
+        let stages = env.curricula().stage();
+        let mut row = format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            st.iteration,
+            st.total_samples,
+            stats.timesteps,
+            stats.successes,
+            stats.episodes,
+            fmt_opt(agg.success_rate.mean),
+            fmt_opt(agg.peak_jumper_height.mean),
+            fmt_opt(agg.target_error.mean),
+            fmt_opt(agg.mean_height_diff.mean),
+            fmt_opt(agg.power_launcher.mean),
+            fmt_opt(agg.power_jumper.mean),
+            stages,
+            params.gravity,
+            params.target_height_max,
+            params.target_yaw_max,
+        );
+        for r in terms {
+            for v in r {
+                row.push_str(&format!(
+                    ",{}",
+                    if summary.episodes.is_empty() {
+                        String::new()
+                    } else {
+                        v.to_string()
+                    }
+                ));
+            }
+        }
+        row.push(',');
+        row.push_str(&st.csv_row());
+        append_line(&csv, &row)?;
+        let done = st.iteration - first;
+        let elapsed = started.elapsed().as_secs_f64();
+        let eta = elapsed / done as f64 * (settings.iterations - st.iteration) as f64;
+        last = json!({
+            "iteration": st.iteration,
+            "iterations": settings.iterations,
+            "samples": st.total_samples,
+            "samples_per_s": st.samples_per_s,
+            "success_rate": agg.success_rate.mean,
+            "episodes": summary.episodes.len(),
+            "mean_reward": [st.agents[0].mean_reward, st.agents[1].mean_reward],
+            "curriculum": env.curriculum_line(),
+            "eta_s": eta,
+        });
+        write_atomic(&dir.join("progress.json"), &last.to_string())?;
+        if !args.quiet {
+            eprintln!(
+                "it {}/{} | {:.0} samples/s | success {} | reward L {:.3} J {:.3} | {} | ETA {}",
+                st.iteration,
+                settings.iterations,
+                st.samples_per_s,
+                if agg.success_rate.mean.is_finite() {
+                    format!("{:.1}%", 100.0 * agg.success_rate.mean)
+                } else {
+                    "–".into()
+                },
+                st.agents[0].mean_reward,
+                st.agents[1].mean_reward,
+                env.curriculum_line(),
+                hms(eta)
+            );
+        }
+        if st.iteration % settings.checkpoint_every == 0 {
+            save(&trainer, &env, &dir)?;
+        }
+    }
+    save(&trainer, &env, &dir)?;
+    if !args.quiet {
+        eprintln!(
+            "{} at iteration {}: {}",
+            if stop.load(Ordering::SeqCst) {
+                "interrupted, saved"
+            } else {
+                "done, saved"
+            },
+            trainer.iteration(),
+            dir.join(CHECKPOINT).display()
+        );
+    }
+    Ok(last)
+}
+
+fn hms(s: f64) -> String {
+    if !s.is_finite() {
+        return "–".into();
+    }
+    let s = s as u64;
+    format!("{}h{:02}m{:02}s", s / 3600, s / 60 % 60, s % 60)
+}
+
+/// The two deployment policies `[launcher, jumper]` of a run directory, with its config.
+pub fn load_policies(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2]), CliError> {
+    let cfg_path = dir.join("config.toml");
+    if !cfg_path.is_file() {
+        return Err(CliError(format!(
+            "{}: not a run directory (no config.toml)",
+            dir.display()
+        )));
+    }
+    let cfg = TaskConfig::load(cfg_path.to_str().unwrap_or_default())
+        .map_err(|e| CliError(e.to_string()))?;
+    let (settings, _) = TrainSettings::from_config(&cfg)?;
+    // The checkpoint records the training env's sizes; a one-step env of those sizes is
+    // enough to rebuild the trainer and read its actors.
+    let env =
+        CojumpTraining::new(&cfg, settings.envs, 0, 1).map_err(|e| CliError(e.to_string()))?;
+    let (trainer, _) = Trainer::from_checkpoint(dir.join(CHECKPOINT), &env, 1)
+        .map_err(|e| CliError(e.to_string()))?;
+    let l = trainer
+        .export_policy(0)
+        .map_err(|e| CliError(e.to_string()))?;
+    let j = trainer
+        .export_policy(1)
+        .map_err(|e| CliError(e.to_string()))?;
+    Ok((cfg, [l, j]))
+}
+
+/// `cojump eval`: the paper's comparison-table columns over `seeds` seeds × `episodes`
+/// episodes with the deterministic (mean) actions, on the full task (every curriculum done).
+pub fn eval(
+    dir: &Path,
+    episodes: usize,
+    seeds: u64,
+    threads: usize,
+    as_json: bool,
+) -> Result<Value, CliError> {
+    if episodes == 0 || seeds == 0 {
+        return Err(CliError("--episodes and --seeds must be ≥ 1".into()));
+    }
+    let (cfg, mut pols) = load_policies(dir)?;
+    let params = stage_params(&cfg.curriculum, Stage::Final)?;
+    let (l, j) = cfg
+        .models()
+        .map_err(|(k, r)| CliError(format!("{k}: {r}")))?;
+    let mut per_seed = Vec::new();
+    let mut all: Vec<EpisodeMetrics> = Vec::new();
+    for seed in 0..seeds {
+        let n = episodes.min(64);
+        let mut venv = VecEnv::new(&l, &j, &cfg.env, n, 1_000_003 * (seed + 1), threads)
+            .map_err(|e| CliError(e.to_string()))?;
+        venv.reset_all(&params)
+            .map_err(|e| CliError(e.to_string()))?;
+        let mut al = vec![[0.0f32; ACTION_DIM]; n];
+        let mut aj = vec![[0.0f32; ACTION_DIM]; n];
+        let mut got: Vec<EpisodeMetrics> = Vec::new();
+        let cap = (cfg.env.success.episode_length / cfg.env.policy_dt()).ceil() as usize + 2;
+        let mut steps = 0;
+        while got.len() < episodes {
+            steps += 1;
+            if steps > cap * (episodes.div_ceil(n) + 1) {
+                return Err(CliError("episodes do not end (time-out disabled?)".into()));
+            }
+            let out = venv.output();
+            for i in 0..n {
+                pols[0]
+                    .act(&out.obs_l[i], &mut al[i])
+                    .map_err(|e| CliError(format!("launcher policy: {e}")))?;
+                pols[1]
+                    .act(&out.obs_j[i], &mut aj[i])
+                    .map_err(|e| CliError(format!("jumper policy: {e}")))?;
+            }
+            let out = venv.step(&al, &aj).map_err(|e| CliError(e.to_string()))?;
+            for m in out.metrics.iter().flatten() {
+                if got.len() < episodes {
+                    got.push(*m);
+                }
+            }
+        }
+        per_seed.push(Aggregate::from_episodes(&got));
+        all.extend(got);
+    }
+    let over = Aggregate::over_seeds(&per_seed);
+    let doc = json!({
+        "run": dir.display().to_string(),
+        "config": cfg.name,
+        "episodes_per_seed": episodes,
+        "seeds": seeds,
+        "target_height_max": params.target_height_max,
+        "over_seeds": serde_json::to_value(over).unwrap_or(Value::Null),
+        "per_seed": serde_json::to_value(&per_seed).unwrap_or(Value::Null),
+    });
+    if !as_json {
+        println!("{}", Aggregate::table_header());
+        println!(
+            "{}",
+            over.table_row(&format!("{} (MAPPO)", cfg.name), params.target_height_max)
+        );
+    }
+    Ok(doc)
+}
+
+/// `cojump export`: writes `launcher.cjpol`, `jumper.cjpol` and `policy.json` (what a robot's
+/// controller needs besides the weights) into `out`.
+pub fn export(dir: &Path, out: &Path) -> Result<Value, CliError> {
+    let (cfg, pols) = load_policies(dir)?;
+    std::fs::create_dir_all(out).map_err(|e| CliError(format!("{}: {e}", out.display())))?;
+    let mut files = Vec::new();
+    for (name, p) in ["launcher", "jumper"].iter().zip(&pols) {
+        let path = out.join(format!("{name}.cjpol"));
+        crate::cli::sim::write_atomic_bytes(&path, &p.to_bytes())?;
+        files.push(path.display().to_string());
+    }
+    let (l, j) = cfg
+        .models()
+        .map_err(|(k, r)| CliError(format!("{k}: {r}")))?;
+    let meta = json!({
+        "format": "cjpol v1 (see cojump_core::policy)",
+        "policy_dt": cfg.env.policy_dt(),
+        "observation": super::task::observation_layout(),
+        "robots": {
+            "launcher": {
+                "model": l.name,
+                "policy": "launcher.cjpol",
+                "default_joint_pos": cojump_core::scenes::default_stance(&l.name),
+                "action_scale": cfg.env.launcher.action_scale,
+                "kp": cfg.env.launcher.kp, "kd": cfg.env.launcher.kd,
+            },
+            "jumper": {
+                "model": j.name,
+                "policy": "jumper.cjpol",
+                "default_joint_pos": cojump_core::scenes::default_stance(&j.name),
+                "action_scale": cfg.env.jumper.action_scale,
+                "kp": cfg.env.jumper.kp, "kd": cfg.env.jumper.kd,
+            },
+        },
+        "action": "q* = default_joint_pos + action_scale * clip(policy(obs), ±action_clip)",
+        "action_clip": cfg.env.action_clip,
+        "joint_order": "FL, FR, RL, RR × hip, thigh, calf",
+    });
+    let mpath = out.join("policy.json");
+    write_atomic(
+        &mpath,
+        &serde_json::to_string_pretty(&meta).unwrap_or_default(),
+    )?;
+    files.push(mpath.display().to_string());
+    Ok(json!({ "files": files }))
+}

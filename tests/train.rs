@@ -1,0 +1,224 @@
+//! `cojump train / eval / export` end to end on a tiny network: the run directory's files,
+//! resuming continues the iteration count and the curricula, evaluation and export read the
+//! checkpoint, and bad input is refused in one line.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use cojump::core::policy::{MlpPolicy, Policy};
+use serde_json::Value;
+
+fn cojump(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cojump"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cojump-train-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const TINY: &str = r#"
+name = "tiny"
+extends = "aliengo-go1-base"
+
+[env.success]
+episode_length = 1.0
+
+[train]
+envs = 2
+checkpoint_every = 1
+
+[train.ppo]
+actor_hidden = [16, 16]
+critic_hidden = [16, 16]
+rollout = 8
+"#;
+
+fn csv_rows(p: &Path) -> Vec<String> {
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn train_resume_eval_export() {
+    let d = dir("run");
+    let cfg = d.join("tiny.toml");
+    std::fs::write(&cfg, TINY).unwrap();
+    let run = d.join("run");
+    let run_s = run.to_str().unwrap();
+    let (code, _, err) = cojump(&[
+        "train",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--iterations",
+        "2",
+        "--out",
+        run_s,
+        "--threads",
+        "1",
+        "--seed",
+        "3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("it 2/2"), "{err}");
+    for f in [
+        "config.toml",
+        "checkpoint.safetensors",
+        "train.csv",
+        "progress.json",
+    ] {
+        assert!(run.join(f).is_file(), "{f} missing");
+    }
+    let rows = csv_rows(&run.join("train.csv"));
+    assert_eq!(rows.len(), 3, "header + 2 iterations");
+    let header: Vec<&str> = rows[0].split(',').collect();
+    assert!(header.contains(&"jumper_success") && header.contains(&"launcher_height_difference"));
+    assert!(header.contains(&"agent1_kl") && header.contains(&"gravity"));
+    for r in &rows[1..] {
+        assert_eq!(r.split(',').count(), header.len(), "{r}");
+    }
+    // 1 s episodes, 8-step rollouts of 2 envs: episodes end within the run.
+    let p: Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("progress.json")).unwrap()).unwrap();
+    assert_eq!(p["iteration"], 2);
+    assert_eq!(p["samples"], 2 * 8 * 2);
+
+    // Resume to 4 iterations: the log continues, the counters too.
+    let (code, _, err) = cojump(&[
+        "train",
+        "--resume",
+        run_s,
+        "--iterations",
+        "4",
+        "--threads",
+        "1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let rows = csv_rows(&run.join("train.csv"));
+    assert_eq!(rows.len(), 5, "{rows:?}");
+    assert!(rows[3].starts_with("3,"), "{}", rows[3]);
+    let timesteps = |r: &str| r.split(',').nth(2).unwrap().parse::<u64>().unwrap();
+    assert_eq!(
+        timesteps(&rows[4]),
+        4 * 8,
+        "batch steps continue across the resume"
+    );
+
+    // Evaluate and export.
+    let (code, out, err) = cojump(&[
+        "eval",
+        "--checkpoint",
+        run_s,
+        "--episodes",
+        "2",
+        "--seeds",
+        "2",
+        "--threads",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["seeds"], 2);
+    assert_eq!(v["over_seeds"]["episodes"], 4);
+    assert!(
+        v["over_seeds"]["peak_jumper_height"]["mean"]
+            .as_f64()
+            .unwrap()
+            > 0.3
+    );
+
+    let exp = d.join("export");
+    let (code, _, err) = cojump(&[
+        "export",
+        "--checkpoint",
+        run_s,
+        "--out",
+        exp.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let meta: Value =
+        serde_json::from_str(&std::fs::read_to_string(exp.join("policy.json")).unwrap()).unwrap();
+    assert_eq!(meta["robots"]["jumper"]["model"], "go1");
+    assert_eq!(meta["policy_dt"], 0.02);
+    for robot in ["launcher", "jumper"] {
+        let bytes = std::fs::read(exp.join(format!("{robot}.cjpol"))).unwrap();
+        let mut p = MlpPolicy::from_bytes(&bytes).unwrap();
+        assert_eq!(p.sizes(), &[52, 16, 16, 12]);
+        let obs = [0.1f32; 52];
+        let mut a = [0.0f32; 12];
+        p.act(&obs, &mut a).unwrap();
+        assert!(a.iter().all(|x| x.is_finite()));
+    }
+}
+
+#[test]
+fn bad_training_input_is_refused_in_one_line() {
+    let d = dir("bad");
+    let cfg = d.join("bad.toml");
+    std::fs::write(&cfg, "[train.ppo]\nrollot = 8\n").unwrap();
+    let (code, _, err) = cojump(&[
+        "train",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        d.join("r").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("train.ppo.rollot") && err.contains("unknown field"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+
+    std::fs::write(&cfg, "[train]\nenvs = 0\n").unwrap();
+    let (code, _, err) = cojump(&[
+        "train",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        d.join("r").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("train.envs"), "{err}");
+
+    // A truncated checkpoint is refused, naming the problem.
+    let run = d.join("run");
+    std::fs::create_dir_all(&run).unwrap();
+    std::fs::write(
+        run.join("config.toml"),
+        TINY.replace("extends = \"aliengo-go1-base\"\n", ""),
+    )
+    .unwrap();
+    std::fs::write(
+        run.join("checkpoint.safetensors"),
+        b"\x08\x00\x00\x00\x00\x00\x00\x00{}",
+    )
+    .unwrap();
+    let (code, _, err) = cojump(&["eval", "--checkpoint", run.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("error: ") && err.contains("checkpoint"),
+        "{err}"
+    );
+    let (code, _, err) = cojump(&["eval", "--checkpoint", d.join("nothing").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not a run directory"), "{err}");
+    let (code, _, err) = cojump(&["train", "--backend", "mujoco", "--iterations", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--backend mujoco"), "{err}");
+}

@@ -1,0 +1,48 @@
+//! The exported deployment policy (core's pure-math `MlpPolicy`) reproduces the trainer's
+//! deterministic actions.
+
+mod common;
+
+use cojump_core::policy::{MlpPolicy, Policy};
+use cojump_trainers::{Mode, MultiAgentVecEnv, PpoConfig, Trainer};
+use common::PointEnv;
+
+#[test]
+fn exported_policy_matches_trainer_mean_actions() {
+    for (mode, agents, hidden) in [
+        (Mode::Mappo, 2, vec![64, 32]),
+        (Mode::Ppo, 1, vec![512, 512, 256, 128]),
+    ] {
+        let mut env = PointEnv::new(32, agents, 10, 3);
+        let config = PpoConfig {
+            mode,
+            actor_hidden: hidden.clone(),
+            critic_hidden: vec![16],
+            rollout: 8,
+            seed: 5,
+            ..PpoConfig::default()
+        };
+        let mut t = Trainer::new(config, &env).unwrap();
+        // Train a little so the normaliser and weights are not at their initial values.
+        for _ in 0..3 {
+            t.iterate(&mut env).unwrap();
+        }
+        for a in 0..agents {
+            let bytes = t.export_policy(a).unwrap().to_bytes();
+            let mut p = MlpPolicy::from_bytes(&bytes).unwrap();
+            let obs = env.obs(a).to_vec();
+            let mut want = vec![0.0f32; 32 * 2];
+            t.act_mean(a, &obs, &mut want).unwrap();
+            let mut got = [0.0f32; 2];
+            let mut worst = 0.0f32;
+            for (row, w) in obs.chunks_exact(3).zip(want.chunks_exact(2)) {
+                p.act(row, &mut got).unwrap();
+                for d in 0..2 {
+                    worst = worst.max((got[d] - w[d]).abs());
+                }
+            }
+            println!("{mode:?} {hidden:?} agent {a}: max |exported − trainer| = {worst:e}");
+            assert!(worst <= 1e-6, "exported policy differs by {worst}");
+        }
+    }
+}
