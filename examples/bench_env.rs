@@ -1,10 +1,11 @@
-//! Benchmark of the Co-jump environment with random actions: policy steps per second at 64 and
-//! 1024 envs on 1 and 2 threads, memory per env, and where one thread's time goes (physics
-//! substeps, the per-episode world rebuild, task code).
+//! Benchmark of the Co-jump environment with random actions — policy steps per second at 64 and
+//! 1024 envs on 1 and 2 threads, memory per env, where one thread's time goes (physics
+//! substeps, the per-episode world rebuild, task code) — and of the whole MAPPO loop (rollout +
+//! update) at the paper's network and at [256, 128, 64], 1 and 2 threads, split into physics,
+//! task code, inference and update.
 //!
 //! ```text
-//! taskset -c 0 cargo run --release --example bench_env         # 1-thread figures
-//! taskset -c 0,1 cargo run --release --example bench_env       # 1 and 2 threads
+//! taskset -c 0,1 cargo run --release --example bench_env       # everything
 //! cargo run --release --example bench_env -- --quick           # a short smoke run
 //! ```
 //!
@@ -28,6 +29,8 @@ use cojump::core::task::env::CojumpEnv;
 use cojump::core::task::observation::ACTION_DIM;
 use cojump::core::Model;
 use cojump::native::NativeBackend;
+use cojump::train::CojumpTraining;
+use cojump::trainers::{Mode, MultiAgentVecEnv, PpoConfig, Trainer};
 use cojump::vec_env::VecEnv;
 
 /// Counts live heap bytes, for memory per env.
@@ -269,5 +272,69 @@ fn main() {
             ns / steps / 1e3,
             100.0 * ns / total
         );
+    }
+
+    println!();
+    println!("# MAPPO loop (rollout 16 × envs, 5 epochs × 4 minibatches), Aliengo–Go1");
+    println!();
+    println!(
+        "| network | envs | threads | samples/s | physics % | task % | inference % | update % |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|");
+    let nets: [(&str, Vec<usize>); 2] = [
+        ("[512, 512, 256, 128]", vec![512, 512, 256, 128]),
+        ("[256, 128, 64]", vec![256, 128, 64]),
+    ];
+    let envs_n = if quick { 16 } else { 64 };
+    let iters = if quick { 1 } else { 4 };
+    for (name, hidden) in &nets {
+        for threads in [1usize, 2] {
+            if threads > cores {
+                continue;
+            }
+            let phys = Arc::new(AtomicU64::new(0));
+            let p2 = phys.clone();
+            let venv =
+                VecEnv::with_factory(&l, &j, &cfg.env, envs_n, 1, threads, move |s: &Scene| {
+                    Ok(Timed {
+                        inner: NativeBackend::new(s)?,
+                        ns: p2.clone(),
+                    })
+                })
+                .expect("vec env");
+            let mut env = CojumpTraining::from_vec_env(venv, &cfg).expect("training env");
+            let ppo = PpoConfig {
+                mode: Mode::Mappo,
+                actor_hidden: hidden.clone(),
+                critic_hidden: hidden.clone(),
+                threads,
+                ..PpoConfig::default()
+            };
+            let mut trainer = Trainer::new(ppo, &env).expect("trainer");
+            env.reset().expect("reset");
+            trainer.iterate(&mut env).expect("warm-up iteration");
+            phys.store(0, Ordering::Relaxed);
+            let (mut t_env, mut t_inf, mut t_upd, mut samples) = (0.0, 0.0, 0.0, 0u64);
+            let t = Instant::now();
+            for _ in 0..iters {
+                let st = trainer.iterate(&mut env).expect("iteration");
+                t_env += st.time_env_s;
+                t_inf += st.time_inference_s;
+                t_upd += st.time_update_s;
+                samples += (envs_n * 16) as u64;
+            }
+            let wall = t.elapsed().as_secs_f64();
+            // Physics is timed inside the env threads: per thread, so divide by the count.
+            let t_phys = (phys.load(Ordering::Relaxed) as f64 * 1e-9 / threads as f64).min(t_env);
+            let pct = |x: f64| 100.0 * x / wall;
+            println!(
+                "| {name} | {envs_n} | {threads} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} |",
+                samples as f64 / wall,
+                pct(t_phys),
+                pct(t_env - t_phys),
+                pct(t_inf),
+                pct(t_upd)
+            );
+        }
     }
 }

@@ -224,8 +224,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             backend,
             json,
         } => {
-            native_only(&backend)?;
-            let doc = cli::train::eval(&checkpoint, episodes, seeds, threads, json)?;
+            let doc = cli::train::eval(&checkpoint, &backend, episodes, seeds, threads, json)?;
             Ok(json.then_some(doc))
         }
         Command::Export { checkpoint, out } => cli::train::export(&checkpoint, &out).map(Some),

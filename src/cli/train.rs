@@ -343,10 +343,48 @@ pub fn load_policies(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2]), CliErro
     Ok((cfg, [l, j]))
 }
 
+/// Runs `episodes` episodes on `venv` with the deterministic actions of `pols`.
+fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
+    venv: &mut VecEnv<B>,
+    pols: &mut [MlpPolicy; 2],
+    episodes: usize,
+    max_steps: usize,
+) -> Result<Vec<EpisodeMetrics>, CliError> {
+    let n = venv.num_envs();
+    let mut al = vec![[0.0f32; ACTION_DIM]; n];
+    let mut aj = vec![[0.0f32; ACTION_DIM]; n];
+    let mut got: Vec<EpisodeMetrics> = Vec::new();
+    let mut steps = 0;
+    while got.len() < episodes {
+        steps += 1;
+        if steps > max_steps {
+            return Err(CliError("episodes do not end (time-out disabled?)".into()));
+        }
+        let out = venv.output();
+        for i in 0..n {
+            pols[0]
+                .act(&out.obs_l[i], &mut al[i])
+                .map_err(|e| CliError(format!("launcher policy: {e}")))?;
+            pols[1]
+                .act(&out.obs_j[i], &mut aj[i])
+                .map_err(|e| CliError(format!("jumper policy: {e}")))?;
+        }
+        let out = venv.step(&al, &aj).map_err(|e| CliError(e.to_string()))?;
+        for m in out.metrics.iter().flatten() {
+            if got.len() < episodes {
+                got.push(*m);
+            }
+        }
+    }
+    Ok(got)
+}
+
 /// `cojump eval`: the paper's comparison-table columns over `seeds` seeds × `episodes`
-/// episodes with the deterministic (mean) actions, on the full task (every curriculum done).
+/// episodes with the deterministic (mean) actions, on the full task (every curriculum done),
+/// on `backend` (`native`, or `mujoco` / `rapier` where built: sim-to-sim).
 pub fn eval(
     dir: &Path,
+    backend: &str,
     episodes: usize,
     seeds: u64,
     threads: usize,
@@ -360,47 +398,65 @@ pub fn eval(
     let (l, j) = cfg
         .models()
         .map_err(|(k, r)| CliError(format!("{k}: {r}")))?;
+    let n = episodes.min(64);
+    let steps_per_episode =
+        (cfg.env.success.episode_length / cfg.env.policy_dt()).ceil() as usize + 2;
+    let max_steps = steps_per_episode * (episodes.div_ceil(n) + 1);
     let mut per_seed = Vec::new();
-    let mut all: Vec<EpisodeMetrics> = Vec::new();
     for seed in 0..seeds {
-        let n = episodes.min(64);
-        let mut venv = VecEnv::new(&l, &j, &cfg.env, n, 1_000_003 * (seed + 1), threads)
-            .map_err(|e| CliError(e.to_string()))?;
-        venv.reset_all(&params)
-            .map_err(|e| CliError(e.to_string()))?;
-        let mut al = vec![[0.0f32; ACTION_DIM]; n];
-        let mut aj = vec![[0.0f32; ACTION_DIM]; n];
-        let mut got: Vec<EpisodeMetrics> = Vec::new();
-        let cap = (cfg.env.success.episode_length / cfg.env.policy_dt()).ceil() as usize + 2;
-        let mut steps = 0;
-        while got.len() < episodes {
-            steps += 1;
-            if steps > cap * (episodes.div_ceil(n) + 1) {
-                return Err(CliError("episodes do not end (time-out disabled?)".into()));
+        let s = 1_000_003 * (seed + 1);
+        let venv_err = |e: crate::vec_env::VecEnvError| CliError(e.to_string());
+        let got = match backend {
+            "native" => {
+                let mut v = VecEnv::new(&l, &j, &cfg.env, n, s, threads).map_err(venv_err)?;
+                v.reset_all(&params).map_err(venv_err)?;
+                eval_episodes(&mut v, &mut pols, episodes, max_steps)?
             }
-            let out = venv.output();
-            for i in 0..n {
-                pols[0]
-                    .act(&out.obs_l[i], &mut al[i])
-                    .map_err(|e| CliError(format!("launcher policy: {e}")))?;
-                pols[1]
-                    .act(&out.obs_j[i], &mut aj[i])
-                    .map_err(|e| CliError(format!("jumper policy: {e}")))?;
+            #[cfg(feature = "mujoco")]
+            "mujoco" => {
+                let mut v = VecEnv::with_factory(
+                    &l,
+                    &j,
+                    &cfg.env,
+                    n,
+                    s,
+                    threads,
+                    cojump_mujoco::MujocoBackend::new,
+                )
+                .map_err(venv_err)?;
+                v.reset_all(&params).map_err(venv_err)?;
+                eval_episodes(&mut v, &mut pols, episodes, max_steps)?
             }
-            let out = venv.step(&al, &aj).map_err(|e| CliError(e.to_string()))?;
-            for m in out.metrics.iter().flatten() {
-                if got.len() < episodes {
-                    got.push(*m);
-                }
+            #[cfg(feature = "rapier")]
+            "rapier" => {
+                let mut v = VecEnv::with_factory(
+                    &l,
+                    &j,
+                    &cfg.env,
+                    n,
+                    s,
+                    threads,
+                    cojump_rapier::RapierBackend::new,
+                )
+                .map_err(venv_err)?;
+                v.reset_all(&params).map_err(venv_err)?;
+                eval_episodes(&mut v, &mut pols, episodes, max_steps)?
             }
-        }
+            other => {
+                return Err(CliError(format!(
+                    "--backend {other}: not available in this build (built: {}; MuJoCo needs \
+                     --features mujoco, rapier --features rapier)",
+                    super::bench::built_backends()
+                )))
+            }
+        };
         per_seed.push(Aggregate::from_episodes(&got));
-        all.extend(got);
     }
     let over = Aggregate::over_seeds(&per_seed);
     let doc = json!({
         "run": dir.display().to_string(),
         "config": cfg.name,
+        "backend": backend,
         "episodes_per_seed": episodes,
         "seeds": seeds,
         "target_height_max": params.target_height_max,
@@ -411,7 +467,10 @@ pub fn eval(
         println!("{}", Aggregate::table_header());
         println!(
             "{}",
-            over.table_row(&format!("{} (MAPPO)", cfg.name), params.target_height_max)
+            over.table_row(
+                &format!("{} (MAPPO, {backend})", cfg.name),
+                params.target_height_max
+            )
         );
     }
     Ok(doc)
