@@ -16,6 +16,9 @@ pub use cojump_trainers as trainers;
 
 pub mod cli;
 pub mod config;
+/// Training-curve PNGs from `train.csv` ([`plot::plot_training_csv`]).
+#[cfg(feature = "native")]
+pub mod plot;
 pub mod robots;
 #[cfg(feature = "native")]
 pub mod solo;

@@ -256,6 +256,12 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         row.push(',');
         row.push_str(&st.csv_row());
         append_line(&csv, &row)?;
+        if st.iteration % 10 == 0 {
+            // A plot failure is only a warning: training goes on.
+            if let Err(e) = crate::plot::plot_training_csv(&csv, &dir.join("train.png")) {
+                eprintln!("warning: train.png: {e}");
+            }
+        }
         let done = st.iteration - first;
         let elapsed = started.elapsed().as_secs_f64();
         let eta = elapsed / done as f64 * (settings.iterations - st.iteration) as f64;
@@ -293,6 +299,9 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         }
     }
     save(&trainer, &env, &dir)?;
+    if let Err(e) = crate::plot::plot_training_csv(&csv, &dir.join("train.png")) {
+        eprintln!("warning: train.png: {e}");
+    }
     if !args.quiet {
         eprintln!(
             "{} at iteration {}: {}",

@@ -1,0 +1,333 @@
+//! Training curves: `train.csv` (written by `cojump train`) drawn as a PNG.
+//!
+//! Four panels share the x axis (samples): mean reward per step of both robots, success rate
+//! and peak jumper height, the gravity curriculum and its stage count, and the policy std and
+//! KL of both agents. Text is drawn with a bundled DejaVu Sans (`assets/`), so no system font
+//! libraries are needed. Empty or non-finite CSV fields are skipped.
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+
+use crate::cli::CliError;
+
+/// Width and height of the PNG, pixels.
+pub const PLOT_SIZE: (u32, u32) = (1200, 900);
+
+/// DejaVu Sans (Bitstream Vera license, `assets/DejaVuSans-LICENSE.txt`).
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+/// The columns the plot reads.
+const COLUMNS: [&str; 11] = [
+    "samples",
+    "agent0_mean_reward",
+    "agent1_mean_reward",
+    "success_rate",
+    "peak_jumper_height",
+    "gravity",
+    "curriculum_stages",
+    "agent0_std",
+    "agent1_std",
+    "agent0_kl",
+    "agent1_kl",
+];
+
+fn register() -> Result<(), CliError> {
+    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        register_font("sans-serif", FontStyle::Normal, FONT)
+            .map_err(|_| "bundled font DejaVuSans.ttf: invalid font".to_string())
+    })
+    .clone()
+    .map_err(CliError)
+}
+
+/// The CSV's needed columns, one `Vec` per entry of [`COLUMNS`]; NaN marks an empty field.
+fn read_columns(csv: &Path) -> Result<Vec<Vec<f64>>, CliError> {
+    let text =
+        std::fs::read_to_string(csv).map_err(|e| CliError(format!("{}: {e}", csv.display())))?;
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| CliError(format!("{}: empty CSV (no header)", csv.display())))?
+        .split(',')
+        .map(str::trim)
+        .collect();
+    // The first column of a name wins (`iteration` appears twice in `train.csv`).
+    let idx = COLUMNS
+        .iter()
+        .map(|c| {
+            header
+                .iter()
+                .position(|h| h == c)
+                .ok_or_else(|| CliError(format!("{}: missing column `{c}`", csv.display())))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut cols = vec![Vec::new(); COLUMNS.len()];
+    for line in lines {
+        let fields: Vec<&str> = line.split(',').collect();
+        for (col, &i) in cols.iter_mut().zip(&idx) {
+            let v = fields
+                .get(i)
+                .and_then(|f| f.trim().parse::<f64>().ok())
+                .unwrap_or(f64::NAN);
+            col.push(v);
+        }
+    }
+    let rows = cols[0].iter().filter(|x| x.is_finite()).count();
+    if rows < 2 {
+        return Err(CliError(format!(
+            "{}: {rows} data row(s) with `samples`; a plot needs at least 2",
+            csv.display()
+        )));
+    }
+    Ok(cols)
+}
+
+/// `(x, y)` points where both are finite, `y` scaled by `scale`.
+fn points(x: &[f64], y: &[f64], scale: f64) -> Vec<(f64, f64)> {
+    x.iter()
+        .zip(y)
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .map(|(&a, &b)| (a, b * scale))
+        .collect()
+}
+
+/// A padded `min..max` over the series' y values (`0..1` when there are none).
+fn y_range(series: &[&[(f64, f64)]], include_zero: bool) -> std::ops::Range<f64> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in series {
+        for &(_, y) in s.iter() {
+            lo = lo.min(y);
+            hi = hi.max(y);
+        }
+    }
+    if !lo.is_finite() {
+        return 0.0..1.0;
+    }
+    if include_zero {
+        lo = lo.min(0.0);
+        hi = hi.max(0.0);
+    }
+    let pad = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        0.5 * lo.abs().max(1.0)
+    };
+    (lo - pad)..(hi + pad)
+}
+
+fn draw_err<E: std::fmt::Display>(png: &Path) -> impl Fn(E) -> CliError + '_ {
+    move |e| CliError(format!("{}: drawing: {e}", png.display()))
+}
+
+/// Reads `csv` (a `cojump train` log) and writes a training-curve PNG to `png` (1200×900, 4
+/// panels over samples: mean reward per step, success rate & peak jumper height, gravity &
+/// curriculum stages, policy std & KL).
+///
+/// The PNG is rendered to a temporary file in the same folder and renamed, so a reader never
+/// sees a half-written image. A missing file, a missing column or fewer than 2 data rows is an
+/// error naming the problem.
+pub fn plot_training_csv(csv: &Path, png: &Path) -> Result<(), CliError> {
+    let cols = read_columns(csv)?;
+    register()?;
+    let x = &cols[0];
+    let title = format!(
+        "cojump training: {}",
+        csv.parent()
+            .and_then(|p| p.file_name())
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| csv.display().to_string())
+    );
+
+    let dir = png
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = png
+        .file_name()
+        .ok_or_else(|| CliError(format!("{}: not a file path", png.display())))?;
+    // The bitmap encoder picks the format from the extension: keep `.png` last.
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}.png",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let res = render(x, &cols, &title, &tmp);
+    if let Err(e) = res {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    std::fs::rename(&tmp, png).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        CliError(format!("{}: {e}", png.display()))
+    })
+}
+
+/// Draws the four panels into `path`.
+fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), CliError> {
+    let de = draw_err(path);
+    let (x0, x1) = x
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let xr = if x1 > x0 { x0..x1 } else { x0..x0 + 1.0 };
+    let xlabel = |v: &f64| {
+        let a = v.abs();
+        if a >= 1e9 {
+            format!("{:.1}G", v / 1e9)
+        } else if a >= 1e6 {
+            format!("{:.1}M", v / 1e6)
+        } else if a >= 1e3 {
+            format!("{:.0}k", v / 1e3)
+        } else {
+            format!("{v:.0}")
+        }
+    };
+
+    let root = BitMapBackend::new(path, PLOT_SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(&de)?;
+    let root = root
+        .titled(title, ("sans-serif", 26).into_font())
+        .map_err(&de)?;
+    let panels = root.split_evenly((4, 1));
+
+    let launcher = RGBColor(31, 119, 180);
+    let jumper = RGBColor(214, 39, 40);
+    let green = RGBColor(44, 160, 44);
+    let purple = RGBColor(148, 103, 189);
+    let orange = RGBColor(255, 127, 14);
+    let brown = RGBColor(140, 86, 75);
+    type Series = (Vec<(f64, f64)>, &'static str, RGBColor);
+    // (caption, left y label, left series, right y label, right series)
+    type Panel = (
+        &'static str,
+        &'static str,
+        Vec<Series>,
+        &'static str,
+        Vec<Series>,
+    );
+    let panels_spec: [Panel; 4] = [
+        (
+            "mean reward per step",
+            "reward / step",
+            vec![
+                (points(x, &cols[1], 1.0), "launcher (agent0)", launcher),
+                (points(x, &cols[2], 1.0), "jumper (agent1)", jumper),
+            ],
+            "",
+            vec![],
+        ),
+        (
+            "success rate and peak jumper height",
+            "success rate (%)",
+            vec![(points(x, &cols[3], 100.0), "success rate (%)", green)],
+            "peak jumper height (m)",
+            vec![(points(x, &cols[4], 1.0), "peak jumper height (m)", purple)],
+        ),
+        (
+            "curriculum",
+            "gravity (m/s²)",
+            vec![(points(x, &cols[5], 1.0), "gravity (m/s²)", orange)],
+            "curriculum stages",
+            vec![(points(x, &cols[6], 1.0), "curriculum stages", brown)],
+        ),
+        (
+            "policy std and KL",
+            "policy std",
+            vec![
+                (points(x, &cols[7], 1.0), "std launcher", launcher),
+                (points(x, &cols[8], 1.0), "std jumper", jumper),
+            ],
+            "KL",
+            vec![
+                (
+                    points(x, &cols[9], 1.0),
+                    "KL launcher (thin, right axis)",
+                    launcher,
+                ),
+                (
+                    points(x, &cols[10], 1.0),
+                    "KL jumper (thin, right axis)",
+                    jumper,
+                ),
+            ],
+        ),
+    ];
+
+    for (i, (area, (caption, ylabel, prim, ylabel2, sec))) in
+        panels.iter().zip(panels_spec).enumerate()
+    {
+        let last = i == 3;
+        let pr: Vec<&[(f64, f64)]> = prim.iter().map(|s| s.0.as_slice()).collect();
+        let sr: Vec<&[(f64, f64)]> = sec.iter().map(|s| s.0.as_slice()).collect();
+        let yr = if i == 1 {
+            0.0..105.0
+        } else {
+            y_range(&pr, i == 2)
+        };
+        let yr2 = y_range(&sr, true);
+        let mut chart = ChartBuilder::on(area)
+            .margin(6)
+            .caption(caption, ("sans-serif", 18).into_font())
+            .x_label_area_size(if last { 40 } else { 22 })
+            .y_label_area_size(70)
+            .right_y_label_area_size(if sec.is_empty() { 10 } else { 70 })
+            .build_cartesian_2d(xr.clone(), yr)
+            .map_err(&de)?
+            .set_secondary_coord(xr.clone(), yr2);
+        let mut mesh = chart.configure_mesh();
+        mesh.x_labels(8)
+            .y_labels(5)
+            .x_label_formatter(&xlabel)
+            .y_desc(ylabel)
+            .label_style(("sans-serif", 13).into_font())
+            .axis_desc_style(("sans-serif", 14).into_font());
+        if last {
+            mesh.x_desc("samples");
+        }
+        mesh.draw().map_err(&de)?;
+        if !sec.is_empty() {
+            chart
+                .configure_secondary_axes()
+                .y_labels(5)
+                .y_desc(ylabel2)
+                .label_style(("sans-serif", 13).into_font())
+                .axis_desc_style(("sans-serif", 14).into_font())
+                .draw()
+                .map_err(&de)?;
+        }
+        for (pts, name, colour) in prim {
+            chart
+                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+                .map_err(&de)?
+                .label(name)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
+        }
+        for (pts, name, colour) in sec {
+            // Right-axis series: thin and lighter than the left-axis ones.
+            let style = colour.mix(if i == 3 { 0.55 } else { 1.0 }).stroke_width(1);
+            chart
+                .draw_secondary_series(LineSeries::new(pts, style))
+                .map_err(&de)?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font(("sans-serif", 13).into_font())
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(&de)?;
+    }
+    root.present().map_err(&de)?;
+    Ok(())
+}
