@@ -1170,15 +1170,22 @@ impl CurriculaSettings {
         s
     }
 
-    /// Every curriculum off: the nominal task ([`TaskParams::default`]) from the start.
-    pub fn disabled() -> Self {
-        let mut s = Self::default();
+    /// These settings with every curriculum switched off, so that each applies its final
+    /// values (keeping this config's `height_max`, delay range, …): the full task, for
+    /// evaluation.
+    pub fn finished(&self) -> Self {
+        let mut s = self.clone();
         s.gravity.enabled = false;
         s.target.enabled = false;
         s.initialization.enabled = false;
         s.delay.enabled = false;
         s.flip.enabled = false;
         s
+    }
+
+    /// Every curriculum off: the nominal task ([`TaskParams::default`]) from the start.
+    pub fn disabled() -> Self {
+        Self::default().finished()
     }
 
     /// Checks every curriculum's settings.

@@ -67,14 +67,10 @@ impl std::str::FromStr for Stage {
 
 /// The task parameters of `stage` under `curricula`.
 pub fn stage_params(curricula: &CurriculaSettings, stage: Stage) -> Result<TaskParams, CliError> {
-    let mut s = curricula.clone();
-    if stage == Stage::Final {
-        s.gravity.enabled = false;
-        s.target.enabled = false;
-        s.initialization.enabled = false;
-        s.delay.enabled = false;
-        s.flip.enabled = false;
-    }
+    let s = match stage {
+        Stage::Initial => curricula.clone(),
+        Stage::Final => curricula.finished(),
+    };
     Ok(CurriculumSet::new(s)?.params())
 }
 

@@ -126,13 +126,7 @@ pub fn describe(cfg: &TaskConfig) -> Result<Value, CliError> {
             })
         })
         .collect();
-    let mut final_settings = cfg.curriculum.clone();
-    final_settings.gravity.enabled = false;
-    final_settings.target.enabled = false;
-    final_settings.initialization.enabled = false;
-    final_settings.delay.enabled = false;
-    final_settings.flip.enabled = false;
-    let final_params: TaskParams = CurriculumSet::new(final_settings)?.params();
+    let final_params: TaskParams = CurriculumSet::new(cfg.curriculum.finished())?.params();
     Ok(json!({
         "name": cfg.name,
         "description": cfg.description,
