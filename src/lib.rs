@@ -14,6 +14,9 @@
 pub use cojump_core as core;
 pub use cojump_trainers as trainers;
 
+/// The paper's single-agent baselines, trained solo and run together in Co-jump.
+#[cfg(feature = "native")]
+pub mod baseline;
 pub mod cli;
 pub mod config;
 /// Training-curve PNGs from `train.csv` ([`plot::plot_training_csv`]).

@@ -76,11 +76,25 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// Evaluate a run's policies on the full task: the paper's comparison-table columns.
+    /// Evaluate on the full task: the paper's comparison-table columns. Either a MAPPO run
+    /// (--checkpoint) or two solo baseline runs (--launcher and --jumper, from `cojump
+    /// baseline`) run together without communication.
     Eval {
         /// Run directory (from `cojump train`).
+        #[arg(long, conflicts_with_all = ["launcher", "jumper"])]
+        checkpoint: Option<PathBuf>,
+        /// Baseline run of Robot L (from `cojump baseline --robot launcher`).
+        #[arg(long, requires = "jumper")]
+        launcher: Option<PathBuf>,
+        /// Baseline run of Robot J (from `cojump baseline --robot jumper`).
+        #[arg(long, requires = "launcher")]
+        jumper: Option<PathBuf>,
+        /// Co-jump task config for baselines (default: the launcher run's).
         #[arg(long)]
-        checkpoint: PathBuf,
+        config: Option<String>,
+        /// Fix the platform height, m (the paper's table: 0.9 and 1.2).
+        #[arg(long)]
+        height: Option<f64>,
         /// Episodes per seed.
         #[arg(long, default_value_t = 32)]
         episodes: usize,
@@ -96,6 +110,38 @@ enum Command {
         /// Print JSON instead of the table.
         #[arg(long)]
         json: bool,
+    },
+    /// Train one robot alone with a single-agent baseline (the paper's Table I): Atanassov
+    /// et al.'s curriculum-based jumping or OmniNet. Evaluate two such runs together with
+    /// `cojump eval --launcher DIR --jumper DIR`.
+    Baseline {
+        /// atanassov or omninet.
+        #[arg(long)]
+        method: String,
+        /// launcher or jumper.
+        #[arg(long)]
+        robot: String,
+        /// Task config whose robot, gains and action scale it trains with.
+        #[arg(long, default_value = cojump::config::DEFAULT_PRESET)]
+        config: String,
+        /// Parallel envs.
+        #[arg(long, default_value_t = 64)]
+        envs: usize,
+        /// Threads.
+        #[arg(long, default_value_t = 2)]
+        threads: usize,
+        /// Iterations (24 steps per env each).
+        #[arg(long, default_value_t = 500)]
+        iterations: u64,
+        /// Run directory (default runs/baseline-<method>-<robot>-seed<S>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// No per-iteration progress lines.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Export a run's actors and normalisers for deployment (launcher.cjpol, jumper.cjpol,
     /// policy.json).
@@ -218,14 +264,67 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
         }
         Command::Eval {
             checkpoint,
+            launcher,
+            jumper,
+            config,
+            height,
             episodes,
             seeds,
             threads,
             backend,
             json,
         } => {
-            let doc = cli::train::eval(&checkpoint, &backend, episodes, seeds, threads, json)?;
+            let doc = match (checkpoint, launcher, jumper) {
+                (Some(dir), None, None) => {
+                    if config.is_some() {
+                        return Err(CliError(
+                            "--config is for baselines; a run's own config.toml is used".into(),
+                        ));
+                    }
+                    cli::train::eval(&dir, &backend, episodes, seeds, threads, height, json)?
+                }
+                (None, Some(l), Some(j)) => cli::baseline::eval_baselines(
+                    &l,
+                    &j,
+                    config.as_deref(),
+                    &backend,
+                    episodes,
+                    seeds,
+                    threads,
+                    height,
+                    json,
+                )?,
+                _ => {
+                    return Err(CliError(
+                        "give --checkpoint DIR, or --launcher DIR and --jumper DIR".into(),
+                    ))
+                }
+            };
             Ok(json.then_some(doc))
+        }
+        Command::Baseline {
+            method,
+            robot,
+            config,
+            envs,
+            threads,
+            iterations,
+            out,
+            seed,
+            quiet,
+        } => {
+            let args = cli::baseline::BaselineArgs {
+                method,
+                robot,
+                config,
+                envs,
+                threads,
+                iterations,
+                out,
+                seed,
+                quiet,
+            };
+            cli::baseline::train_baseline(&args).map(Some)
         }
         Command::Export { checkpoint, out } => cli::train::export(&checkpoint, &out).map(Some),
         Command::Task { config, toml } => {

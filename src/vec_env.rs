@@ -21,6 +21,9 @@
 //! * **Errors** name the env ([`VecEnvError::Env`]). All envs are stepped even when one fails;
 //!   the lowest failing index is reported and the batch's entries for failing envs are stale.
 //!   A failed env is unusable until [`VecEnv::reset_all`].
+//! * **Replay.** An episode is a function of `(seed, env_index, episode)`, the task parameters
+//!   at its reset and the actions applied since, so [`VecEnv::replay`] rebuilds an env's
+//!   state exactly from that record (what a training resume does instead of saving physics).
 
 use std::fmt;
 
@@ -57,6 +60,29 @@ pub enum VecEnvError {
     Empty(&'static str),
     /// The thread pool could not be built.
     ThreadPool(String),
+    /// [`VecEnv::replay`] got `got` episodes for `expected` envs.
+    ReplayCount {
+        /// The number of envs.
+        expected: usize,
+        /// The number of episodes given.
+        got: usize,
+    },
+    /// [`VecEnv::replay`]: env `index`'s action log has an odd number of rows (it holds
+    /// Robot L's and Robot J's action of every step).
+    ReplayLog {
+        /// The env's index in the batch.
+        index: usize,
+        /// The log's rows.
+        rows: usize,
+    },
+    /// [`VecEnv::replay`]: env `index`'s episode ended at replayed step `step` (0-based),
+    /// before its log did: the replay did not reproduce the logged episode.
+    ReplayEnded {
+        /// The env's index in the batch.
+        index: usize,
+        /// The step that ended it.
+        step: usize,
+    },
 }
 
 impl fmt::Display for VecEnvError {
@@ -73,6 +99,17 @@ impl fmt::Display for VecEnvError {
             ),
             VecEnvError::Empty(what) => write!(f, "{what} must be ≥ 1"),
             VecEnvError::ThreadPool(e) => write!(f, "thread pool: {e}"),
+            VecEnvError::ReplayCount { expected, got } => {
+                write!(f, "replay of {got} episodes for {expected} envs")
+            }
+            VecEnvError::ReplayLog { index, rows } => write!(
+                f,
+                "env {index}: replay log of {rows} action rows, expected two per step"
+            ),
+            VecEnvError::ReplayEnded { index, step } => write!(
+                f,
+                "env {index}: the replayed episode ended at step {step}, before its action log"
+            ),
         }
     }
 }
@@ -291,6 +328,17 @@ impl Slot<'_> {
     }
 }
 
+/// One env's episode for [`VecEnv::replay`]: how it was started and the actions applied since.
+#[derive(Debug, Clone, Copy)]
+pub struct Replay<'a> {
+    /// The episode's index (what [`CojumpEnv::episodes`] was before its reset).
+    pub episode: u64,
+    /// The task parameters it was reset with.
+    pub params: TaskParams,
+    /// The actions applied since its reset, two rows per step: Robot L's, then Robot J's.
+    pub actions: &'a [[f32; ACTION_DIM]],
+}
+
 /// `N` Co-jump envs on backend `B` (native by default), stepped in parallel with auto-reset.
 pub struct VecEnv<B: PhysicsBackend = NativeBackend> {
     envs: Vec<CojumpEnv<B>>,
@@ -467,6 +515,69 @@ impl<B: PhysicsBackend + Send> VecEnv<B> {
         });
         drop(slots);
         self.first_error()?;
+        Ok(&self.output)
+    }
+
+    /// Re-runs one episode per env: resets env `i` as episode `episodes[i].episode` with its
+    /// parameters and steps it with its logged actions, in parallel. Physics and every
+    /// per-episode draw are deterministic, so each env ends in the state it had after those
+    /// actions (observations, RNG, accumulators, lag and delay buffers), and the batch holds
+    /// the last replayed step's entries (the reset's for an empty log). The task parameters
+    /// of later resets ([`Self::task_params`]) are not changed.
+    ///
+    /// # Errors
+    /// [`VecEnvError::ReplayCount`], [`VecEnvError::ReplayLog`] (nothing is stepped), an env's
+    /// error, or [`VecEnvError::ReplayEnded`] when an episode ends before its log does
+    /// (the lowest index of each kind; the envs then need [`Self::reset_all`]).
+    pub fn replay(&mut self, episodes: &[Replay<'_>]) -> Result<&BatchOutput, VecEnvError> {
+        if episodes.len() != self.envs.len() {
+            return Err(VecEnvError::ReplayCount {
+                expected: self.envs.len(),
+                got: episodes.len(),
+            });
+        }
+        if let Some(index) = episodes
+            .iter()
+            .position(|r| !r.actions.len().is_multiple_of(2))
+        {
+            return Err(VecEnvError::ReplayLog {
+                index,
+                rows: episodes[index].actions.len(),
+            });
+        }
+        let mut ended: Vec<Option<usize>> = vec![None; episodes.len()];
+        let mut slots = self.output.slots();
+        self.pool.install(|| {
+            self.envs
+                .par_iter_mut()
+                .zip(slots.par_iter_mut())
+                .zip(self.errors.par_iter_mut())
+                .zip(episodes.par_iter().zip(ended.par_iter_mut()))
+                .for_each(|(((env, slot), err), (r, end))| {
+                    env.set_next_episode(r.episode);
+                    let mut run = || -> Result<(), EnvError> {
+                        slot.write_reset(env, &r.params)?;
+                        for (k, step) in r.actions.chunks_exact(2).enumerate() {
+                            slot.write_step(env, &r.params, &step[0], &step[1])?;
+                            if *slot.terminated || *slot.truncated {
+                                *end = Some(k);
+                                break;
+                            }
+                        }
+                        Ok(())
+                    };
+                    *err = run().err();
+                });
+        });
+        drop(slots);
+        self.first_error()?;
+        if let Some((index, step)) = ended
+            .iter()
+            .enumerate()
+            .find_map(|(i, e)| e.map(|k| (i, k)))
+        {
+            return Err(VecEnvError::ReplayEnded { index, step });
+        }
         Ok(&self.output)
     }
 

@@ -1,5 +1,6 @@
 //! Checkpoint loading: any bytes are either a checkpoint for this trainer or refused with a
-//! `CheckpointError` — never a panic, and a refused load leaves the trainer as it was.
+//! `CheckpointError` — never a panic, and a refused load leaves the trainer as it was; the
+//! env-free policy reader (`read_policies_bytes`) never panics either.
 #![no_main]
 
 use std::sync::OnceLock;
@@ -89,6 +90,8 @@ fuzz_target!(|data: &[u8]| {
         t0.act_mean(0, &[0.1, 0.2, 0.3], &mut out).expect("act");
         out
     });
+    // The env-free reader must refuse or succeed without panicking, whatever the metadata says.
+    let _ = cojump_trainers::checkpoint::read_policies_bytes(data);
     if t.load_bytes(data).is_err() {
         let mut out = vec![0.0; 2];
         t.act_mean(0, &[0.1, 0.2, 0.3], &mut out).expect("act");

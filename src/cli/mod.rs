@@ -1,6 +1,8 @@
 //! The `cojump` command-line tool's subcommands. Each returns a typed error that `main`
 //! prints as one line.
 
+#[cfg(feature = "native")]
+pub mod baseline;
 pub mod bench;
 pub mod dynamics;
 #[cfg(feature = "native")]

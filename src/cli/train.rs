@@ -2,7 +2,8 @@
 //!
 //! A run directory holds `config.toml` (the fully resolved task config, `[train]` included),
 //! `checkpoint.safetensors` (weights, optimiser, scalers, RNG, counters and — in the metadata's
-//! `extra` — the curricula and training statistics), `train.csv` (one line per iteration) and
+//! `extra` — the curricula, training statistics and every env's episode in flight, replayed on
+//! resume), `train.csv` (one line per iteration) and
 //! `progress.json` (the latest line, for scripts). Every file is written atomically.
 
 use std::io::Write;
@@ -191,7 +192,25 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
                 dir.join(CHECKPOINT).display()
             ))
         })?;
-        env.restore(ck).map_err(|e| CliError(e.to_string()))?;
+        // A resumed run keeps its seed (the trainer's comes from the checkpoint too), so
+        // the replayed episodes and every later one draw from the original streams.
+        let seed = match &ck.in_flight {
+            Some(fl) => fl.seed,
+            None => {
+                eprintln!(
+                    "note: {} predates episode replay: its episodes in flight restart, so this \
+                     resume is statistical, not bit for bit",
+                    dir.join(CHECKPOINT).display()
+                );
+                t.config().seed
+            }
+        };
+        if seed != args.seed {
+            env = CojumpTraining::new(&cfg, settings.envs, seed, args.threads)
+                .map_err(|e| CliError(e.to_string()))?;
+        }
+        env.restore(ck)
+            .map_err(|e| CliError(format!("{}: {e}", dir.join(CHECKPOINT).display())))?;
         t
     } else {
         let mut resolved = cfg.clone();
@@ -326,6 +345,8 @@ fn hms(s: f64) -> String {
 }
 
 /// The two deployment policies `[launcher, jumper]` of a run directory, with its config.
+/// Read from the checkpoint alone ([`cojump_trainers::checkpoint::read_policies`]): no env is
+/// built.
 pub fn load_policies(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2]), CliError> {
     let cfg_path = dir.join("config.toml");
     if !cfg_path.is_file() {
@@ -336,26 +357,61 @@ pub fn load_policies(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2]), CliErro
     }
     let cfg = TaskConfig::load(cfg_path.to_str().unwrap_or_default())
         .map_err(|e| CliError(e.to_string()))?;
-    let (settings, _) = TrainSettings::from_config(&cfg)?;
-    // The checkpoint records the training env's sizes; a one-step env of those sizes is
-    // enough to rebuild the trainer and read its actors.
-    let env =
-        CojumpTraining::new(&cfg, settings.envs, 0, 1).map_err(|e| CliError(e.to_string()))?;
-    let (trainer, _) = Trainer::from_checkpoint(dir.join(CHECKPOINT), &env, 1)
-        .map_err(|e| CliError(e.to_string()))?;
-    let l = trainer
-        .export_policy(0)
-        .map_err(|e| CliError(e.to_string()))?;
-    let j = trainer
-        .export_policy(1)
-        .map_err(|e| CliError(e.to_string()))?;
-    Ok((cfg, [l, j]))
+    let path = dir.join(CHECKPOINT);
+    let (pols, _) =
+        cojump_trainers::checkpoint::read_policies(&path).map_err(|e| CliError(e.to_string()))?;
+    let pols: [MlpPolicy; 2] = pols.try_into().map_err(|p: Vec<MlpPolicy>| {
+        CliError(format!(
+            "{}: {} agents, a Co-jump run has 2 (a solo baseline run? evaluate it with \
+             --launcher/--jumper)",
+            path.display(),
+            p.len()
+        ))
+    })?;
+    for (name, p) in ["launcher", "jumper"].iter().zip(&pols) {
+        if p.sizes().first() != Some(&cojump_core::task::observation::OBS_DIM)
+            || p.sizes().last() != Some(&ACTION_DIM)
+        {
+            return Err(CliError(format!(
+                "{}: {name} policy maps {:?}, expected 52 → … → 12",
+                path.display(),
+                p.sizes()
+            )));
+        }
+    }
+    Ok((cfg, pols))
+}
+
+/// A baseline's Robot L command in the Co-jump scene: its solo in-place jump (see
+/// [`crate::baseline::launcher_jump_command`]).
+#[derive(Debug, Clone)]
+pub struct LauncherJump {
+    /// Robot L's joint map.
+    pub map: cojump_core::legs::LegMap,
+    /// Its default posture.
+    pub stance: [f64; 12],
+    /// Its standing base height, m.
+    pub stand: f64,
+    /// Commanded apex rise, multiples of `stand`.
+    pub rise: f64,
+}
+
+/// What drives the two robots in an evaluation: one policy each, fed only its own
+/// observation, and optionally a baseline's launcher command.
+#[derive(Debug)]
+pub struct EvalPolicies {
+    /// `[launcher, jumper]`.
+    pub policies: [MlpPolicy; 2],
+    /// Replace Robot L's "stay" command with its solo jump.
+    pub launcher_jump: Option<LauncherJump>,
+    /// Low-pass filters on `[launcher, jumper]` actions, part of a baseline's controller.
+    pub filters: [Option<crate::baseline::ActionFilter>; 2],
 }
 
 /// Runs `episodes` episodes on `venv` with the deterministic actions of `pols`.
 fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
     venv: &mut VecEnv<B>,
-    pols: &mut [MlpPolicy; 2],
+    pols: &mut EvalPolicies,
     episodes: usize,
     max_steps: usize,
 ) -> Result<Vec<EpisodeMetrics>, CliError> {
@@ -364,6 +420,9 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
     let mut aj = vec![[0.0f32; ACTION_DIM]; n];
     let mut got: Vec<EpisodeMetrics> = Vec::new();
     let mut steps = 0;
+    let gravity = venv.task_params().gravity;
+    // Filter states per env and robot, restarted with each episode.
+    let mut filt = vec![[[0.0f64; ACTION_DIM]; 2]; n];
     while got.len() < episodes {
         steps += 1;
         if steps > max_steps {
@@ -371,14 +430,45 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
         }
         let out = venv.output();
         for i in 0..n {
-            pols[0]
-                .act(&out.obs_l[i], &mut al[i])
+            let mut ol = out.obs_l[i];
+            if let Some(lj) = &pols.launcher_jump {
+                let b = venv.env(i).backend();
+                crate::baseline::launcher_jump_command(
+                    b.q(cojump_core::scenes::LAUNCHER),
+                    b.v(cojump_core::scenes::LAUNCHER),
+                    &lj.map,
+                    &lj.stance,
+                    &[0.0; 12],
+                    lj.stand,
+                    lj.rise,
+                    gravity,
+                    &mut ol,
+                );
+            }
+            pols.policies[0]
+                .act(&ol, &mut al[i])
                 .map_err(|e| CliError(format!("launcher policy: {e}")))?;
-            pols[1]
+            pols.policies[1]
                 .act(&out.obs_j[i], &mut aj[i])
                 .map_err(|e| CliError(format!("jumper policy: {e}")))?;
+            for (r, a) in [&mut al[i], &mut aj[i]].into_iter().enumerate() {
+                if let Some(f) = &pols.filters[r] {
+                    let clip = venv.env(i).settings().action_clip;
+                    let u: [f64; ACTION_DIM] =
+                        std::array::from_fn(|k| f64::from(a[k]).clamp(-clip, clip));
+                    f.apply(&mut filt[i][r], &u);
+                    for k in 0..ACTION_DIM {
+                        a[k] = filt[i][r][k] as f32;
+                    }
+                }
+            }
         }
         let out = venv.step(&al, &aj).map_err(|e| CliError(e.to_string()))?;
+        for (i, f) in filt.iter_mut().enumerate() {
+            if out.done(i) {
+                *f = [[0.0; ACTION_DIM]; 2];
+            }
+        }
         for m in out.metrics.iter().flatten() {
             if got.len() < episodes {
                 got.push(*m);
@@ -388,22 +478,27 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
     Ok(got)
 }
 
-/// `cojump eval`: the paper's comparison-table columns over `seeds` seeds × `episodes`
-/// episodes with the deterministic (mean) actions, on the full task (every curriculum done),
-/// on `backend` (`native`, or `mujoco` / `rapier` where built: sim-to-sim).
-pub fn eval(
-    dir: &Path,
+/// The paper's comparison-table columns of `pols` on `cfg`'s Co-jump task at `params`:
+/// `(over seeds, per seed)`, each seed `episodes` episodes with the deterministic (mean)
+/// actions, on `backend` (`native`, or `mujoco` / `rapier` where built: sim-to-sim).
+///
+/// # Errors
+/// Zero episodes or seeds, an unbuilt backend, a policy or env failure.
+pub fn evaluate(
+    cfg: &TaskConfig,
+    pols: &mut EvalPolicies,
+    params: &cojump_core::curriculum::TaskParams,
     backend: &str,
     episodes: usize,
     seeds: u64,
     threads: usize,
-    as_json: bool,
-) -> Result<Value, CliError> {
+) -> Result<(Aggregate, Vec<Aggregate>), CliError> {
     if episodes == 0 || seeds == 0 {
         return Err(CliError("--episodes and --seeds must be ≥ 1".into()));
     }
-    let (cfg, mut pols) = load_policies(dir)?;
-    let params = stage_params(&cfg.curriculum, Stage::Final)?;
+    if threads == 0 {
+        return Err(CliError("--threads must be ≥ 1".into()));
+    }
     let (l, j) = cfg
         .models()
         .map_err(|(k, r)| CliError(format!("{k}: {r}")))?;
@@ -418,8 +513,8 @@ pub fn eval(
         let got = match backend {
             "native" => {
                 let mut v = VecEnv::new(&l, &j, &cfg.env, n, s, threads).map_err(venv_err)?;
-                v.reset_all(&params).map_err(venv_err)?;
-                eval_episodes(&mut v, &mut pols, episodes, max_steps)?
+                v.reset_all(params).map_err(venv_err)?;
+                eval_episodes(&mut v, pols, episodes, max_steps)?
             }
             #[cfg(feature = "mujoco")]
             "mujoco" => {
@@ -433,8 +528,8 @@ pub fn eval(
                     cojump_mujoco::MujocoBackend::new,
                 )
                 .map_err(venv_err)?;
-                v.reset_all(&params).map_err(venv_err)?;
-                eval_episodes(&mut v, &mut pols, episodes, max_steps)?
+                v.reset_all(params).map_err(venv_err)?;
+                eval_episodes(&mut v, pols, episodes, max_steps)?
             }
             #[cfg(feature = "rapier")]
             "rapier" => {
@@ -448,8 +543,8 @@ pub fn eval(
                     cojump_rapier::RapierBackend::new,
                 )
                 .map_err(venv_err)?;
-                v.reset_all(&params).map_err(venv_err)?;
-                eval_episodes(&mut v, &mut pols, episodes, max_steps)?
+                v.reset_all(params).map_err(venv_err)?;
+                eval_episodes(&mut v, pols, episodes, max_steps)?
             }
             other => {
                 return Err(CliError(format!(
@@ -461,10 +556,50 @@ pub fn eval(
         };
         per_seed.push(Aggregate::from_episodes(&got));
     }
-    let over = Aggregate::over_seeds(&per_seed);
+    Ok((Aggregate::over_seeds(&per_seed), per_seed))
+}
+
+/// The full task (every curriculum done), with the platform height fixed at `height` when
+/// given (the paper's Table I rows, 0.9 and 1.2 m).
+pub fn eval_params(
+    cfg: &TaskConfig,
+    height: Option<f64>,
+) -> Result<cojump_core::curriculum::TaskParams, CliError> {
+    let mut params = stage_params(&cfg.curriculum, Stage::Final)?;
+    if let Some(h) = height {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(CliError(format!(
+                "--height must be finite and > 0, got {h}"
+            )));
+        }
+        params.target_height_min = h;
+        params.target_height_max = h;
+    }
+    Ok(params)
+}
+
+/// `cojump eval`: the paper's comparison-table columns of a MAPPO run (see [`evaluate`]).
+pub fn eval(
+    dir: &Path,
+    backend: &str,
+    episodes: usize,
+    seeds: u64,
+    threads: usize,
+    height: Option<f64>,
+    as_json: bool,
+) -> Result<Value, CliError> {
+    let (cfg, pols) = load_policies(dir)?;
+    let params = eval_params(&cfg, height)?;
+    let mut pols = EvalPolicies {
+        policies: pols,
+        launcher_jump: None,
+        filters: [None, None],
+    };
+    let (over, per_seed) = evaluate(&cfg, &mut pols, &params, backend, episodes, seeds, threads)?;
     let doc = json!({
         "run": dir.display().to_string(),
         "config": cfg.name,
+        "method": "mappo",
         "backend": backend,
         "episodes_per_seed": episodes,
         "seeds": seeds,

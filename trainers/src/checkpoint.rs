@@ -456,3 +456,131 @@ fn read_meta(bytes: &[u8]) -> Result<(SafeTensors<'_>, Meta), CheckpointError> {
         .map_err(|e| CheckpointError::Corrupt(format!("metadata: {e}")))?;
     Ok((st, meta))
 }
+
+/// An env that only reports the sizes a checkpoint was made for: enough to rebuild its
+/// trainer without the physics (it is never stepped).
+struct ShapeOnly(EnvDims);
+
+#[derive(Debug, thiserror::Error)]
+#[error("a checkpoint's shape-only env cannot be stepped")]
+struct NotAnEnv;
+
+impl MultiAgentVecEnv for ShapeOnly {
+    type Error = NotAnEnv;
+    fn num_envs(&self) -> usize {
+        self.0.num_envs
+    }
+    fn num_agents(&self) -> usize {
+        self.0.num_agents()
+    }
+    fn obs_dim(&self, agent: usize) -> usize {
+        self.0.obs_dims[agent]
+    }
+    fn state_dim(&self) -> usize {
+        self.0.state_dim
+    }
+    fn action_dim(&self, agent: usize) -> usize {
+        self.0.action_dims[agent]
+    }
+    fn reset(&mut self) -> std::result::Result<(), NotAnEnv> {
+        Err(NotAnEnv)
+    }
+    fn step(&mut self, _: &[&[f32]]) -> std::result::Result<(), NotAnEnv> {
+        Err(NotAnEnv)
+    }
+    fn obs(&self, _: usize) -> &[f32] {
+        &[]
+    }
+    fn state(&self) -> &[f32] {
+        &[]
+    }
+    fn rewards(&self, _: usize) -> &[f64] {
+        &[]
+    }
+    fn terminated(&self) -> &[bool] {
+        &[]
+    }
+    fn truncated(&self) -> &[bool] {
+        &[]
+    }
+    fn final_obs(&self, _: usize, _: usize) -> Option<&[f32]> {
+        None
+    }
+    fn final_state(&self, _: usize) -> Option<&[f32]> {
+        None
+    }
+}
+
+/// The deployment policies of every agent of a checkpoint file (each actor with its
+/// observation normaliser, as [`Trainer::export_policy`] makes them) and its `extra` value,
+/// without the env it was trained on: the sizes come from the file's own metadata, and every
+/// check of [`Trainer::load`] (truncation, checksum, shapes) still applies.
+///
+/// # Errors
+/// As [`Trainer::load`].
+pub fn read_policies(
+    path: impl AsRef<Path>,
+) -> Result<(Vec<cojump_core::policy::MlpPolicy>, serde_json::Value)> {
+    let path = path.as_ref();
+    let bytes = fs::read(path).map_err(|source| CheckpointError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    read_policies_bytes(&bytes)
+}
+
+/// [`read_policies`] from an in-memory image.
+///
+/// # Errors
+/// As [`Trainer::load`].
+pub fn read_policies_bytes(
+    bytes: &[u8],
+) -> Result<(Vec<cojump_core::policy::MlpPolicy>, serde_json::Value)> {
+    let meta = read_meta(bytes)?.1;
+    if meta.dims.num_agents() == 0
+        || meta.dims.num_agents() > crate::trainer::MAX_AGENTS
+        || meta.dims.action_dims.len() != meta.dims.num_agents()
+    {
+        return Err(CheckpointError::Corrupt(format!(
+            "metadata dims: {} agents with {} action widths",
+            meta.dims.num_agents(),
+            meta.dims.action_dims.len()
+        ))
+        .into());
+    }
+    // The metadata is not covered by the tensor checksum: bound what it makes us allocate.
+    let width: usize = meta.dims.obs_dims.iter().sum::<usize>() + meta.dims.state_dim;
+    let cells = (meta.dims.num_envs as u128)
+        * (meta.config.rollout as u128)
+        * (width as u128 + 4 * meta.dims.num_agents() as u128);
+    let widest = meta
+        .dims
+        .obs_dims
+        .iter()
+        .chain(&meta.dims.action_dims)
+        .chain(&meta.config.actor_hidden)
+        .chain(&meta.config.critic_hidden)
+        .chain(std::iter::once(&meta.dims.state_dim))
+        .copied()
+        .max()
+        .unwrap_or(0) as u128;
+    let layers = (meta.config.actor_hidden.len() + meta.config.critic_hidden.len() + 2) as u128;
+    let params = widest * widest * layers * meta.dims.num_agents() as u128;
+    if meta.dims.num_envs == 0 || cells > 1 << 32 || params > 1 << 30 {
+        return Err(CheckpointError::Corrupt(format!(
+            "metadata dims: {} envs × rollout {} × width {width}, networks up to {widest} wide: \
+             not a real run",
+            meta.dims.num_envs, meta.config.rollout
+        ))
+        .into());
+    }
+    let mut config = meta.config;
+    config.threads = 1;
+    let env = ShapeOnly(meta.dims);
+    let mut t = Trainer::new(config, &env)?;
+    let extra = t.load_bytes(bytes)?;
+    let pols = (0..env.num_agents())
+        .map(|a| t.export_policy(a))
+        .collect::<Result<Vec<_>>>()?;
+    Ok((pols, extra))
+}

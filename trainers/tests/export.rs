@@ -46,3 +46,46 @@ fn exported_policy_matches_trainer_mean_actions() {
         }
     }
 }
+
+#[test]
+fn policies_are_read_from_a_checkpoint_without_its_env() {
+    let mut env = PointEnv::new(16, 2, 10, 3);
+    let config = PpoConfig {
+        mode: Mode::Mappo,
+        actor_hidden: vec![32, 16],
+        critic_hidden: vec![16],
+        rollout: 8,
+        seed: 9,
+        ..PpoConfig::default()
+    };
+    let mut t = Trainer::new(config, &env).unwrap();
+    for _ in 0..2 {
+        t.iterate(&mut env).unwrap();
+    }
+    let dir = std::env::temp_dir().join(format!("cojump-read-policies-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("ck.safetensors");
+    t.save(&path, &serde_json::json!({"note": 7})).unwrap();
+    let (pols, extra) = cojump_trainers::checkpoint::read_policies(&path).unwrap();
+    assert_eq!(extra["note"], 7);
+    assert_eq!(pols.len(), 2);
+    for (a, p) in pols.iter().enumerate() {
+        assert_eq!(
+            p.to_bytes(),
+            t.export_policy(a).unwrap().to_bytes(),
+            "agent {a}"
+        );
+    }
+    // A flipped weight byte is caught by the checksum; a truncated file is refused.
+    let mut bytes = std::fs::read(&path).unwrap();
+    let k = bytes.len() - 5;
+    bytes[k] ^= 0x40;
+    std::fs::write(&path, &bytes).unwrap();
+    let err = cojump_trainers::checkpoint::read_policies(&path)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("checksum") || err.contains("finite"), "{err}");
+    std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+    assert!(cojump_trainers::checkpoint::read_policies(&path).is_err());
+    let _ = std::fs::remove_dir_all(&dir);
+}

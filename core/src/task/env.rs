@@ -642,6 +642,24 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         self.episode
     }
 
+    /// The seed of the per-episode RNG streams (`EpisodeRng::new(seed, env_index, episode)`).
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// The env index of the per-episode RNG streams.
+    pub fn env_index(&self) -> u64 {
+        self.env
+    }
+
+    /// Sets the next reset's episode index. A reset as episode `k` with the same task
+    /// parameters, followed by the same actions, reproduces that episode bit for bit (every
+    /// episode-dependent draw comes from `EpisodeRng::new(seed, env_index, k)` and the world is
+    /// rebuilt at reset): this is how a training resume replays the episodes in flight.
+    pub fn set_next_episode(&mut self, episode: u64) {
+        self.episode = episode;
+    }
+
     /// Phase of robot `r` ([`LAUNCHER`] or [`JUMPER`]).
     pub fn phase(&self, r: usize) -> Phase {
         self.agents[r].phase.phase()

@@ -1,0 +1,1020 @@
+//! The paper's two single-agent baselines (§IV-B, Table I): each robot is trained **alone** to
+//! jump with a published single-robot jumping framework, then both policies are run together
+//! in the Co-jump scene, each on its own observation, with no communication.
+//!
+//! * [`Method::Atanassov`] — Atanassov et al., "Curriculum-Based Reinforcement Learning for
+//!   Quadrupedal Jumping: A Reference-free Design": in-place vertical jumps first, then
+//!   forward/diagonal ones; the task is paid at the end of the episode (landing position,
+//!   landing yaw, peak height, a "jumped" bonus), shaped by flight height and a squat before
+//!   takeoff, and combined as `r = r₊ · exp(r₋ / 0.2)` (their "ji22" form).
+//! * [`Method::OmniNet`] — Han et al., "OmniNet": one policy for walking and jumping, the
+//!   jump chosen by a height command (`jump_prob` of the episodes); `jumping` pays a peak
+//!   within ±0.04 m of the command, `task_max_height` its Gaussian, plus legged_gym's velocity
+//!   tracking, air-time and regularisers, summed (`only_positive_rewards = false`).
+//!
+//! Both reward tables are transcribed from `shared/notes/rl-references.md` §4 (their code's
+//! config files); each term below names its source scale. Scales multiply the policy step
+//! `dt` as legged_gym does. What this re-implementation leaves out, on purpose: Atanassov's
+//! 20-step observation history, feet-distance tuck and early-contact terms (they need foot
+//! positions our 52-d observation does not carry); OmniNet's history encoder, state
+//! estimator and actuator net; both methods' domain randomisation. See the module's issue note.
+//!
+//! **Interface = the Co-jump robot's.** The solo robot observes the same 52-d
+//! [`robot_observation`] (proprioception, command, target object) and acts through the same
+//! `q* = q̃ + β u` PD of its `env.launcher` / `env.jumper` settings at the same policy rate, so
+//! its exported policy drops into the Co-jump scene unchanged. A jump command is
+//! [`Command::ballistic`] to a flat landing pad (the target object) with a commanded apex:
+//! exactly how the Co-jump env commands Robot J towards the platform. Heights are stated as
+//! multiples of the robot's standing height so one setting serves Go1, Go2, Aliengo and Js01.
+//!
+//! **Deployment in Co-jump** ([`launcher_jump_command`]): Robot J keeps the Co-jump env's own
+//! command (a ballistic jump onto the platform); Robot L, whose Co-jump command is "stay", is
+//! commanded its solo in-place jump at the top of its trained range, so that both robots run
+//! their baseline jump (the paper's baselines draw hundreds of watts from Robot L, which a
+//! standing launcher would not).
+
+use std::collections::VecDeque;
+
+use cojump_core::actuator::PdController;
+use cojump_core::backend::{BackendError, PhysicsBackend};
+use cojump_core::legs::LegMap;
+use cojump_core::randomization::EpisodeRng;
+use cojump_core::scenes::{default_stance, standing};
+use cojump_core::spatial::{quaternion_xyzw_to_matrix, Vec3};
+use cojump_core::task::env::RobotSettings;
+use cojump_core::task::observation::{
+    heading, projected_gravity, robot_observation, roll_pitch_yaw, wrap_angle, Ballistic, Command,
+    TargetObject, ACTION_DIM, OBS_DIM,
+};
+use cojump_core::task::phase::feet_in_contact;
+use cojump_core::Model;
+use cojump_native::NativeBackend;
+use cojump_trainers::MultiAgentVecEnv;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Which single-robot framework.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Atanassov et al., curriculum-based reference-free jumping.
+    Atanassov,
+    /// Han et al., OmniNet (height-aware omnidirectional jumping).
+    #[serde(rename = "omninet")]
+    OmniNet,
+}
+
+impl Method {
+    /// Parses `atanassov` or `omninet`.
+    pub fn parse(s: &str) -> Option<Method> {
+        match s {
+            "atanassov" => Some(Method::Atanassov),
+            "omninet" => Some(Method::OmniNet),
+            _ => None,
+        }
+    }
+
+    /// The name used on the command line and in tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Atanassov => "atanassov",
+            Method::OmniNet => "omninet",
+        }
+    }
+
+    /// The method's network (actor and critic hidden sizes): Atanassov's config
+    /// `[256, 128, 64]`, OmniNet's rsl_rl default `[512, 256, 128]`.
+    pub fn hidden(self) -> Vec<usize> {
+        match self {
+            Method::Atanassov => vec![256, 128, 64],
+            Method::OmniNet => vec![512, 256, 128],
+        }
+    }
+}
+
+/// Which Co-jump robot is trained alone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Role {
+    /// Robot L (its model, gains and action scale from `robots.launcher` / `env.launcher`).
+    Launcher,
+    /// Robot J.
+    Jumper,
+}
+
+impl Role {
+    /// Parses `launcher` or `jumper`.
+    pub fn parse(s: &str) -> Option<Role> {
+        match s {
+            "launcher" => Some(Role::Launcher),
+            "jumper" => Some(Role::Jumper),
+            _ => None,
+        }
+    }
+
+    /// `launcher` or `jumper`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Launcher => "launcher",
+            Role::Jumper => "jumper",
+        }
+    }
+}
+
+/// Settings of a baseline's solo training.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaselineSettings {
+    /// The framework.
+    pub method: Method,
+    /// The robot.
+    pub role: Role,
+    /// Episode length, s (Atanassov's upwards task: 3 s).
+    pub episode_length: f64,
+    /// Commanded apex rise of the base above standing, as multiples of the standing height
+    /// (`[0.8, 1.5]`: 0.24–0.45 m for a Go1, whose record solo jump the paper puts at 0.45 m).
+    pub rise: [f64; 2],
+    /// Forward landing offset of the second curriculum stage (Atanassov) or of jump commands
+    /// (OmniNet), m.
+    pub forward: [f64; 2],
+    /// Largest lateral landing offset, m.
+    pub lateral: f64,
+    /// OmniNet: share of episodes with a jump (the rest walk); `jump_prob` 0.3 in their code.
+    pub jump_prob: f64,
+    /// OmniNet walking speed range along x, m/s (`lin_vel_x` [−0.2, 1.0]).
+    pub walk_x: [f64; 2],
+    /// OmniNet largest walking speed along y, m/s (`lin_vel_y` ±0.5).
+    pub walk_y: f64,
+    /// Atanassov: success rate (over the last `stage_window` episodes) that opens the forward
+    /// stage.
+    pub stage_threshold: f64,
+    /// Atanassov: episodes the success rate is taken over.
+    pub stage_window: usize,
+    /// Uniform noise on the standing joint angles at reset, rad.
+    pub init_noise: f64,
+    /// Cut-off of the first-order low-pass (EMA) filter on the actions, Hz (Atanassov: 5 Hz;
+    /// OmniNet: none). Deployment applies the same filter ([`ActionFilter`]).
+    pub action_filter_hz: Option<f64>,
+    /// Gravity, m/s².
+    pub gravity: f64,
+}
+
+impl BaselineSettings {
+    /// The method's defaults for `role`.
+    pub fn new(method: Method, role: Role) -> Self {
+        BaselineSettings {
+            method,
+            role,
+            episode_length: 3.0,
+            rise: [0.8, 1.5],
+            forward: [0.0, 0.6],
+            lateral: 0.3,
+            jump_prob: 0.3,
+            walk_x: [-0.2, 1.0],
+            walk_y: 0.5,
+            stage_threshold: 0.5,
+            stage_window: 256,
+            init_noise: 0.05,
+            action_filter_hz: match method {
+                Method::Atanassov => Some(5.0),
+                Method::OmniNet => None,
+            },
+            gravity: 9.81,
+        }
+    }
+
+    /// Checks every field; the error names it.
+    pub fn validate(&self) -> Result<(), String> {
+        let range = |k: &str, r: [f64; 2], lo: f64| {
+            if r.iter().all(|x| x.is_finite()) && r[0] >= lo && r[0] <= r[1] {
+                Ok(())
+            } else {
+                Err(format!("baseline.{k}: need {lo} ≤ min ≤ max, finite"))
+            }
+        };
+        range("rise", self.rise, 0.0)?;
+        range("forward", self.forward, -10.0)?;
+        range("walk_x", self.walk_x, -10.0)?;
+        let pos = |k: &str, x: f64| {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("baseline.{k}: must be finite and > 0"))
+            }
+        };
+        pos("episode_length", self.episode_length)?;
+        pos("gravity", self.gravity)?;
+        for (k, x) in [
+            ("lateral", self.lateral),
+            ("walk_y", self.walk_y),
+            ("init_noise", self.init_noise),
+        ] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(format!("baseline.{k}: must be finite and ≥ 0"));
+            }
+        }
+        for (k, x) in [
+            ("jump_prob", self.jump_prob),
+            ("stage_threshold", self.stage_threshold),
+        ] {
+            if !(0.0..=1.0).contains(&x) {
+                return Err(format!("baseline.{k}: must be in [0, 1]"));
+            }
+        }
+        if let Some(f) = self.action_filter_hz {
+            if !(f.is_finite() && f > 0.0) {
+                return Err("baseline.action_filter_hz: must be finite and > 0".into());
+            }
+        }
+        if self.stage_window == 0 {
+            return Err("baseline.stage_window: must be ≥ 1".into());
+        }
+        Ok(())
+    }
+}
+
+/// The first-order low-pass filter `a ← a + α (u − a)`, `α = 1 − exp(−2π f dt)`, on a
+/// robot's actions: part of the Atanassov controller, in training and in deployment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActionFilter {
+    alpha: f64,
+}
+
+impl ActionFilter {
+    /// A filter with cut-off `hz` for a policy step `dt`.
+    pub fn new(hz: f64, dt: f64) -> Self {
+        ActionFilter {
+            alpha: 1.0 - (-2.0 * std::f64::consts::PI * hz * dt).exp(),
+        }
+    }
+
+    /// Filters `u` into the state `a` (the previous filtered action).
+    pub fn apply(&self, a: &mut [f64; 12], u: &[f64; 12]) {
+        for (x, &y) in a.iter_mut().zip(u) {
+            *x += self.alpha * (y - *x);
+        }
+    }
+}
+
+/// How one solo episode ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EpisodeEnd {
+    /// It had a jump command.
+    pub jump: bool,
+    /// It took off after settling and landed again (Atanassov's `has_jumped`).
+    pub jumped: bool,
+    /// Peak base height of the first flight above standing, m (0 without one).
+    pub rise: f64,
+    /// Commanded apex above standing, m (0 for walking).
+    pub commanded_rise: f64,
+    /// Horizontal distance of the landing from the commanded landing point, m (∞ without one).
+    pub landing_error: f64,
+    /// A jump command met: jumped, landed within 0.2 m, peak at ≥ 80 % of the commanded rise,
+    /// not fallen.
+    pub success: bool,
+    /// Ended by a failure.
+    pub terminated: bool,
+}
+
+/// The jump phases of Atanassov's `check_jump` (shared by OmniNet's code).
+#[derive(Debug, Clone, Copy, Default)]
+struct JumpState {
+    settled: bool,
+    was_in_flight: bool,
+    has_jumped: bool,
+    max_z: f64,
+    landing: [f64; 2],
+    landing_yaw: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Cmd {
+    jump: bool,
+    /// World landing point (jumps) or walking velocity in the heading frame (walks).
+    xy: [f64; 2],
+    apex: f64,
+    yaw: f64,
+    obs: Command,
+    pad: TargetObject,
+}
+
+struct One {
+    backend: NativeBackend,
+    q0: Vec<f64>,
+    pd: PdController,
+    tau: Vec<f64>,
+    target: Vec<f64>,
+    action: [f64; 12],
+    q_prev: [f64; 12],
+    obs: [f32; OBS_DIM],
+    final_obs: Option<[f32; OBS_DIM]>,
+    steps: u64,
+    episode: u64,
+    cmd: Cmd,
+    js: JumpState,
+    air_time: [f64; 4],
+    last_contact: [bool; 4],
+    reward: f64,
+    terminated: bool,
+    truncated: bool,
+    ended: Option<EpisodeEnd>,
+}
+
+/// The robot-level constants every env reads.
+struct Consts {
+    map: LegMap,
+    stance: [f64; 12],
+    limits: [(f64, f64); 12],
+    stand: f64,
+    weight: f64,
+    v0: usize,
+    robot: RobotSettings,
+    substeps: u32,
+    dt: f64,
+    action_clip: f64,
+}
+
+impl Consts {
+    fn policy_dt(&self) -> f64 {
+        f64::from(self.substeps) * self.dt
+    }
+}
+
+struct Ctx<'a> {
+    k: &'a Consts,
+    s: &'a BaselineSettings,
+    stage: usize,
+    seed: u64,
+}
+
+/// Why a baseline env failed.
+#[derive(Debug, thiserror::Error)]
+pub enum BaselineError {
+    /// The physics refused.
+    #[error(transparent)]
+    Backend(#[from] BackendError),
+    /// The robot or settings are unusable.
+    #[error("{0}")]
+    Setup(String),
+    /// An action batch of the wrong size or with a non-finite value.
+    #[error("actions: {0}")]
+    Action(String),
+}
+
+/// `N` solo envs of one robot trained with one baseline's rewards (see the [module
+/// docs](self)); a single-agent [`MultiAgentVecEnv`].
+pub struct BaselineJump {
+    model: Model,
+    k: Consts,
+    settings: BaselineSettings,
+    seed: u64,
+    stage: usize,
+    window: VecDeque<bool>,
+    envs: Vec<One>,
+    pool: rayon::ThreadPool,
+    obs: Vec<f32>,
+    rewards: Vec<f64>,
+    terminated: Vec<bool>,
+    truncated: Vec<bool>,
+    ended: Vec<EpisodeEnd>,
+}
+
+impl std::fmt::Debug for BaselineJump {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BaselineJump")
+            .field("robot", &self.model.name)
+            .field("method", &self.settings.method)
+            .field("envs", &self.envs.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl BaselineJump {
+    /// `num_envs` envs of `model` with the Co-jump actuator settings `robot` (gains, action
+    /// scale), `substeps × dt` per policy step and actions clipped to `±action_clip`.
+    ///
+    /// # Errors
+    /// [`BaselineError::Setup`] for bad sizes or settings or a robot that is not a quadruped.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        model: Model,
+        robot: RobotSettings,
+        substeps: u32,
+        dt: f64,
+        action_clip: f64,
+        settings: BaselineSettings,
+        num_envs: usize,
+        seed: u64,
+        threads: usize,
+    ) -> Result<Self, BaselineError> {
+        if num_envs == 0 || threads == 0 || substeps == 0 {
+            return Err(BaselineError::Setup(
+                "num_envs, threads and substeps must be ≥ 1".into(),
+            ));
+        }
+        if !(dt.is_finite() && dt > 0.0 && action_clip.is_finite() && action_clip > 0.0) {
+            return Err(BaselineError::Setup(
+                "dt and action_clip must be finite and > 0".into(),
+            ));
+        }
+        settings.validate().map_err(BaselineError::Setup)?;
+        let map = LegMap::new(&model).map_err(|e| BaselineError::Setup(e.to_string()))?;
+        let stance = default_stance(&model.name);
+        let mut scene =
+            standing(model.clone(), &stance).map_err(|e| BaselineError::Setup(e.to_string()))?;
+        scene.gravity = Vec3::new(0.0, 0.0, -settings.gravity);
+        let q0 = scene.robots[0].q.clone();
+        let v0 = model.joints[model.first_joint_index()].idx_v;
+        let mut target = vec![0.0; 12];
+        for s in 0..12 {
+            target[map.idx_v[s] - v0] = stance[s];
+        }
+        let limits: [(f64, f64); 12] = core::array::from_fn(|s| {
+            let l = &model.joints[map.joints[s]].limits;
+            (l.lower, l.upper)
+        });
+        let pd = PdController::new(&model, robot.kp, robot.kd, &target)
+            .map_err(|e| BaselineError::Setup(e.to_string()))?;
+        let idle = Cmd {
+            jump: false,
+            xy: [0.0; 2],
+            apex: q0[2],
+            yaw: 0.0,
+            obs: Command {
+                velocity_xy: [0.0; 2],
+                yaw: 0.0,
+                height: q0[2],
+            },
+            pad: no_target(),
+        };
+        let mut envs = Vec::with_capacity(num_envs);
+        for _ in 0..num_envs {
+            envs.push(One {
+                backend: NativeBackend::new(&scene)?,
+                q0: q0.clone(),
+                pd: pd.clone(),
+                tau: vec![0.0; 12],
+                target: target.clone(),
+                action: [0.0; 12],
+                q_prev: [0.0; 12],
+                obs: [0.0; OBS_DIM],
+                final_obs: None,
+                steps: 0,
+                episode: 0,
+                cmd: idle,
+                js: JumpState::default(),
+                air_time: [0.0; 4],
+                last_contact: [true; 4],
+                reward: 0.0,
+                terminated: false,
+                truncated: false,
+                ended: None,
+            });
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| BaselineError::Setup(e.to_string()))?;
+        Ok(BaselineJump {
+            k: Consts {
+                stand: q0[2],
+                weight: model.mass() * settings.gravity,
+                map,
+                stance,
+                limits,
+                v0,
+                robot,
+                substeps,
+                dt,
+                action_clip,
+            },
+            model,
+            settings,
+            seed,
+            stage: 0,
+            window: VecDeque::new(),
+            envs,
+            pool,
+            obs: vec![0.0; num_envs * OBS_DIM],
+            rewards: vec![0.0; num_envs],
+            terminated: vec![false; num_envs],
+            truncated: vec![false; num_envs],
+            ended: Vec::new(),
+        })
+    }
+
+    /// The episodes finished since the last call.
+    pub fn take_ended(&mut self) -> Vec<EpisodeEnd> {
+        std::mem::take(&mut self.ended)
+    }
+
+    /// Base height standing, m.
+    pub fn stand_height(&self) -> f64 {
+        self.k.stand
+    }
+
+    /// Curriculum stage: 0 = in-place jumps, 1 = forward/diagonal jumps (Atanassov; OmniNet
+    /// has a single stage and samples forward jumps from the start).
+    pub fn stage(&self) -> usize {
+        self.stage
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &BaselineSettings {
+        &self.settings
+    }
+
+    fn gather(&mut self) {
+        for (i, e) in self.envs.iter().enumerate() {
+            self.obs[i * OBS_DIM..(i + 1) * OBS_DIM].copy_from_slice(&e.obs);
+            self.rewards[i] = e.reward;
+            self.terminated[i] = e.terminated;
+            self.truncated[i] = e.truncated;
+            if let Some(end) = e.ended {
+                self.ended.push(end);
+                if end.jump {
+                    self.window.push_back(end.success);
+                    if self.window.len() > self.settings.stage_window {
+                        self.window.pop_front();
+                    }
+                }
+            }
+        }
+        if self.settings.method == Method::Atanassov
+            && self.stage == 0
+            && self.window.len() == self.settings.stage_window
+        {
+            let rate = self.window.iter().filter(|&&s| s).count() as f64
+                / self.settings.stage_window as f64;
+            if rate >= self.settings.stage_threshold {
+                self.stage = 1;
+                self.window.clear();
+            }
+        }
+    }
+}
+
+/// The "no target" of a walking command (zeros, as a robot with nothing to jump onto).
+fn no_target() -> TargetObject {
+    TargetObject {
+        position: [0.0; 3],
+        size: [0.0; 3],
+    }
+}
+
+/// The jump command of `method`'s solo training: land at `landing` (world xy) with the base
+/// peaking at `apex` (world z), as [`Command::ballistic`] to a flat 1 m × 1 m pad there.
+fn jump_command(
+    base: &[f64; 3],
+    landing: [f64; 2],
+    apex: f64,
+    stand: f64,
+    g: f64,
+    yaw: f64,
+) -> Cmd {
+    let pad = TargetObject {
+        position: [landing[0], landing[1], 0.0],
+        size: [1.0, 1.0, 0.0],
+    };
+    let obs =
+        Command::ballistic(base, &pad, stand, g, Ballistic::Apex(apex), yaw).unwrap_or(Command {
+            velocity_xy: [0.0; 2],
+            yaw,
+            height: apex,
+        });
+    Cmd {
+        jump: true,
+        xy: landing,
+        apex,
+        yaw,
+        obs,
+        pad,
+    }
+}
+
+/// Robot L's baseline command in the Co-jump scene (see the [module docs](self)): an in-place
+/// jump to `rise` × its standing height above standing, written into the command and target
+/// blocks of its observation `obs` (computed from its true base pose `q`, velocity `v` and
+/// previous action, like the solo env's).
+#[allow(clippy::too_many_arguments)]
+pub fn launcher_jump_command(
+    q: &[f64],
+    v: &[f64],
+    map: &LegMap,
+    stance: &[f64; 12],
+    prev_action: &[f64; 12],
+    stand: f64,
+    rise: f64,
+    gravity: f64,
+    obs: &mut [f32; OBS_DIM],
+) {
+    let base = [q[0], q[1], q[2]];
+    let rot = quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]]);
+    let yaw = heading(&rot);
+    let c = jump_command(
+        &base,
+        [q[0], q[1]],
+        stand * (1.0 + rise),
+        stand,
+        gravity,
+        yaw,
+    );
+    let mut own = [0.0f32; OBS_DIM];
+    robot_observation(q, v, map, stance, prev_action, &c.obs, &c.pad, &mut own);
+    let r = cojump_core::task::observation::ObsLayout::COMMAND.start
+        ..cojump_core::task::observation::ObsLayout::TARGET.end;
+    obs[r.clone()].copy_from_slice(&own[r]);
+}
+
+fn gauss(err2: f64, sigma: f64) -> f64 {
+    (-err2 / sigma).exp()
+}
+
+impl One {
+    fn reset(&mut self, c: &Ctx<'_>, index: usize) -> Result<(), BackendError> {
+        let mut rng = EpisodeRng::new(c.seed, index as u64, self.episode);
+        self.episode += 1;
+        let mut q = self.q0.clone();
+        for s in 0..12 {
+            q[c.k.map.idx_q[s]] += rng.uniform(-c.s.init_noise, c.s.init_noise);
+        }
+        let v = vec![0.0; q.len() - 1];
+        self.backend.set_state(0, &q, &v)?;
+        let base = [q[0], q[1], q[2]];
+        let rot = quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]]);
+        let yaw = heading(&rot);
+        let (cs, sn) = (yaw.cos(), yaw.sin());
+        let rise = c.k.stand * rng.uniform(c.s.rise[0], c.s.rise[1]);
+        let lateral = rng.uniform(-c.s.lateral, c.s.lateral);
+        let fwd = rng.uniform(c.s.forward[0], c.s.forward[1]);
+        let jump = match c.s.method {
+            Method::Atanassov => true,
+            Method::OmniNet => rng.uniform(0.0, 1.0) < c.s.jump_prob,
+        };
+        self.cmd = if jump {
+            let (dx, dy) = match (c.s.method, c.stage) {
+                (Method::Atanassov, 0) => (0.0, 0.0),
+                _ => (fwd, lateral),
+            };
+            let landing = [base[0] + cs * dx - sn * dy, base[1] + sn * dx + cs * dy];
+            jump_command(
+                &base,
+                landing,
+                c.k.stand + rise,
+                c.k.stand,
+                c.s.gravity,
+                yaw,
+            )
+        } else {
+            let vx = rng.uniform(c.s.walk_x[0], c.s.walk_x[1]);
+            let vy = rng.uniform(-c.s.walk_y, c.s.walk_y);
+            Cmd {
+                jump: false,
+                xy: [vx, vy],
+                apex: c.k.stand,
+                yaw,
+                obs: Command {
+                    velocity_xy: [vx, vy],
+                    yaw,
+                    height: c.k.stand,
+                },
+                pad: no_target(),
+            }
+        };
+        self.action = [0.0; 12];
+        for s in 0..12 {
+            self.q_prev[s] = q[c.k.map.idx_q[s]];
+        }
+        self.steps = 0;
+        self.js = JumpState {
+            max_z: q[2],
+            ..JumpState::default()
+        };
+        self.air_time = [0.0; 4];
+        self.last_contact = [true; 4];
+        self.observe(c);
+        Ok(())
+    }
+
+    fn observe(&mut self, c: &Ctx<'_>) {
+        robot_observation(
+            self.backend.q(0),
+            self.backend.v(0),
+            &c.k.map,
+            &c.k.stance,
+            &self.action,
+            &self.cmd.obs,
+            &self.cmd.pad,
+            &mut self.obs,
+        );
+    }
+
+    fn step(&mut self, c: &Ctx<'_>, index: usize, u: &[f32]) -> Result<(), BackendError> {
+        let prev = self.action;
+        let raw: [f64; 12] =
+            core::array::from_fn(|s| f64::from(u[s]).clamp(-c.k.action_clip, c.k.action_clip));
+        match c.s.action_filter_hz {
+            Some(hz) => ActionFilter::new(hz, c.k.policy_dt()).apply(&mut self.action, &raw),
+            None => self.action = raw,
+        }
+        for s in 0..12 {
+            self.target[c.k.map.idx_v[s] - c.k.v0] =
+                c.k.stance[s] + c.k.robot.action_scale * self.action[s];
+        }
+        self.pd.target.copy_from_slice(&self.target);
+        let (mut energy, mut torque2) = (0.0, 0.0);
+        for _ in 0..c.k.substeps {
+            self.pd
+                .torques(self.backend.q(0), self.backend.v(0), &mut self.tau);
+            self.backend.set_joint_torques(0, &self.tau)?;
+            self.backend.step(c.k.dt)?;
+            let v = self.backend.v(0);
+            for (k, t) in self.tau.iter().enumerate() {
+                energy += (t * v[c.k.v0 + k]).abs();
+                torque2 += t * t;
+            }
+        }
+        energy /= f64::from(c.k.substeps);
+        torque2 /= f64::from(c.k.substeps);
+        self.steps += 1;
+        let pdt = c.k.policy_dt();
+        let q = self.backend.q(0);
+        let v = self.backend.v(0);
+        let quat = [q[3], q[4], q[5], q[6]];
+        let g = projected_gravity(quat);
+        let rot = quaternion_xyzw_to_matrix(quat);
+        let yaw = heading(&rot);
+        let vw = rot * Vec3::new(v[0], v[1], v[2]);
+        let wz = (rot * Vec3::new(v[3], v[4], v[5])).z;
+        let (z, xy) = (q[2], [q[0], q[1]]);
+        let rep = self.backend.contacts(0);
+        let raw = feet_in_contact(&rep.feet);
+        // Atanassov's filter: in contact now or at the last step, so a one-step lift of a
+        // foot is no flight.
+        let feet: [bool; 4] = core::array::from_fn(|f| raw[f] || self.last_contact[f]);
+        self.last_contact = raw;
+        let body_force = rep.base.norm() + rep.hips.norm() + rep.thighs.norm();
+        let collisions = [rep.base, rep.hips, rep.thighs, rep.calves]
+            .iter()
+            .filter(|f| f.norm() > 0.1)
+            .count() as f64;
+        let foot_excess: f64 = rep
+            .feet
+            .iter()
+            .map(|f| (f.norm() - c.k.weight).max(0.0))
+            .sum();
+        let mut jq = [0.0; 12];
+        for s in 0..12 {
+            jq[s] = q[c.k.map.idx_q[s]];
+        }
+        let rate: f64 = (0..12).map(|s| (self.action[s] - prev[s]).powi(2)).sum();
+        let motion: f64 = (0..12).map(|s| (jq[s] - self.q_prev[s]).powi(2)).sum();
+        let limit_excess: f64 = (0..12)
+            .map(|s| (jq[s] - c.k.limits[s].1).max(0.0) + (c.k.limits[s].0 - jq[s]).max(0.0))
+            .sum();
+        self.q_prev = jq;
+
+        // Atanassov's check_jump.
+        let any = feet.iter().any(|&f| f);
+        let first_flight_before = self.js.was_in_flight && !self.js.has_jumped;
+        if !self.js.settled && feet.iter().all(|&f| f) {
+            self.js.settled = true;
+        }
+        // Our one addition to check_jump: a flight needs the base above its standing height,
+        // or a shuffle out of a crouch counts as "the jump" and its post-landing terms are
+        // farmed without ever jumping (measured: rise 0.000 m at 100 % "flights").
+        if self.js.settled && !any && !self.js.has_jumped && z > c.k.stand {
+            self.js.was_in_flight = true;
+        }
+        let in_first_flight = self.js.was_in_flight && !self.js.has_jumped;
+        if in_first_flight {
+            self.js.max_z = self.js.max_z.max(z);
+        }
+        let landed_now = first_flight_before && any;
+        if landed_now {
+            self.js.has_jumped = true;
+            self.js.landing = xy;
+            self.js.landing_yaw = yaw;
+        }
+        let js = self.js;
+        let cmd = self.cmd;
+        let land_err2 = (js.landing[0] - cmd.xy[0]).powi(2) + (js.landing[1] - cmd.xy[1]).powi(2);
+        let yaw_err = wrap_angle(js.landing_yaw - cmd.yaw);
+        let rpy = roll_pitch_yaw(&rot);
+        let t = self.steps as f64 * pdt;
+        let tilt = (-g[2]).clamp(-1.0, 1.0).acos();
+
+        let (terminated, reward_live) = match c.s.method {
+            Method::Atanassov => {
+                let moved2 = (xy[0] - js.landing[0]).powi(2) + (xy[1] - js.landing[1]).powi(2);
+                let term = body_force > 1.0
+                    || z < 0.5 * c.k.stand
+                    || tilt > 0.8
+                    || (js.has_jumped && (land_err2 > 0.04 || yaw_err.abs() > 0.5))
+                    || (js.has_jumped && !landed_now && moved2 > 0.01);
+                let mut pos = 0.0;
+                if in_first_flight {
+                    pos += 80.0 * gauss((z - cmd.apex).powi(2), 0.1);
+                }
+                if !js.was_in_flight {
+                    pos += 5.0 * gauss((z - 0.67 * c.k.stand).powi(2), 0.001);
+                } else if js.has_jumped {
+                    pos += 5.0 * gauss((z - c.k.stand).powi(2), 0.005);
+                    pos += 3.0
+                        * gauss(
+                            (xy[0] - cmd.xy[0]).powi(2) + (xy[1] - cmd.xy[1]).powi(2),
+                            0.001,
+                        );
+                    pos += 3.0 * gauss(yaw_err * yaw_err, 0.05);
+                }
+                let neg = -0.2 * rate
+                    - 10.0 * limit_excess
+                    - 5.0 * foot_excess / c.k.weight
+                    - 1e-2 * energy
+                    - if term { 20.0 } else { 0.0 };
+                (term, (pos * pdt, neg * pdt))
+            }
+            Method::OmniNet => {
+                let term = body_force > 0.2 || rpy[0].abs() > 2.4;
+                let mut r = 0.0;
+                if cmd.jump && landed_now && (js.max_z - cmd.apex).abs() <= 0.04 {
+                    r += 40.0;
+                }
+                if cmd.jump && js.has_jumped {
+                    r += 2.0 * gauss((js.max_z - cmd.apex).powi(2), 0.05);
+                }
+                let vh = [
+                    vw.x * yaw.cos() + vw.y * yaw.sin(),
+                    -vw.x * yaw.sin() + vw.y * yaw.cos(),
+                ];
+                let vc = cmd.obs.velocity_xy;
+                r += 1.0 * gauss((vh[0] - vc[0]).powi(2) + (vh[1] - vc[1]).powi(2), 0.25);
+                r += 0.5 * gauss(wz * wz, 0.25);
+                r -= 0.4 * (g[0] * g[0] + g[1] * g[1]);
+                let mut air = 0.0;
+                for (f, &contact) in feet.iter().enumerate() {
+                    if contact {
+                        if self.air_time[f] > 0.0 {
+                            air += self.air_time[f] - 0.5;
+                        }
+                        self.air_time[f] = 0.0;
+                    } else {
+                        self.air_time[f] += pdt;
+                    }
+                }
+                let moving = vc[0].hypot(vc[1]) > 0.1;
+                r += if moving { 1.0 * air } else { 0.0 };
+                r -= collisions;
+                r -= 0.001 * rate + 0.02 * motion + 1e-6 * torque2;
+                (term, (r * pdt, 0.0))
+            }
+        };
+        self.terminated = terminated;
+        self.truncated = !terminated && t >= c.s.episode_length - 1e-9;
+        let done = self.terminated || self.truncated;
+        let mut pos = reward_live.0;
+        if done && c.s.method == Method::Atanassov && js.has_jumped {
+            // Paid once, at the end, only for robots that really jumped.
+            pos += pdt
+                * (200.0 * gauss(land_err2, 0.05)
+                    + 200.0 * gauss(yaw_err * yaw_err, 0.05)
+                    + 2000.0 * gauss((js.max_z - cmd.apex).powi(2), 0.05)
+                    + if js.max_z - c.k.stand > 0.5 * (cmd.apex - c.k.stand) {
+                        50.0
+                    } else {
+                        0.0
+                    });
+        }
+        self.reward = match c.s.method {
+            Method::Atanassov => pos * (reward_live.1 / 0.2).exp(),
+            Method::OmniNet => pos,
+        };
+        self.ended = None;
+        self.final_obs = None;
+        self.observe(c);
+        if done {
+            let rise = if js.was_in_flight {
+                js.max_z - c.k.stand
+            } else {
+                0.0
+            };
+            let commanded = if cmd.jump { cmd.apex - c.k.stand } else { 0.0 };
+            let err = if js.has_jumped {
+                land_err2.sqrt()
+            } else {
+                f64::INFINITY
+            };
+            self.ended = Some(EpisodeEnd {
+                jump: cmd.jump,
+                jumped: js.has_jumped,
+                rise,
+                commanded_rise: commanded,
+                landing_error: err,
+                success: cmd.jump
+                    && js.has_jumped
+                    && err <= 0.2
+                    && rise >= 0.8 * commanded
+                    && z >= 0.5 * c.k.stand
+                    && tilt <= 0.8,
+                terminated: self.terminated,
+            });
+            self.final_obs = Some(self.obs);
+            self.reset(c, index)?;
+        }
+        Ok(())
+    }
+}
+
+impl MultiAgentVecEnv for BaselineJump {
+    type Error = BaselineError;
+
+    fn num_envs(&self) -> usize {
+        self.envs.len()
+    }
+    fn num_agents(&self) -> usize {
+        1
+    }
+    fn obs_dim(&self, _: usize) -> usize {
+        OBS_DIM
+    }
+    fn state_dim(&self) -> usize {
+        OBS_DIM
+    }
+    fn action_dim(&self, _: usize) -> usize {
+        ACTION_DIM
+    }
+
+    fn reset(&mut self) -> Result<(), BaselineError> {
+        let c = Ctx {
+            k: &self.k,
+            s: &self.settings,
+            stage: self.stage,
+            seed: self.seed,
+        };
+        let res: Result<(), BackendError> =
+            self.envs.iter_mut().enumerate().try_for_each(|(i, e)| {
+                e.reset(&c, i)?;
+                e.reward = 0.0;
+                e.terminated = false;
+                e.truncated = false;
+                e.ended = None;
+                Ok(())
+            });
+        res?;
+        self.gather();
+        self.ended.clear();
+        Ok(())
+    }
+
+    fn step(&mut self, actions: &[&[f32]]) -> Result<(), BaselineError> {
+        let n = self.envs.len();
+        let a = actions.first().copied().unwrap_or(&[]);
+        if a.len() != n * ACTION_DIM {
+            return Err(BaselineError::Action(format!(
+                "{} values, expected {}",
+                a.len(),
+                n * ACTION_DIM
+            )));
+        }
+        if let Some(i) = a.iter().position(|x| !x.is_finite()) {
+            return Err(BaselineError::Action(format!("value {i} is not finite")));
+        }
+        let c = Ctx {
+            k: &self.k,
+            s: &self.settings,
+            stage: self.stage,
+            seed: self.seed,
+        };
+        let envs = &mut self.envs;
+        let res: Result<(), BackendError> = self.pool.install(|| {
+            envs.par_iter_mut()
+                .enumerate()
+                .try_for_each(|(i, e)| e.step(&c, i, &a[i * ACTION_DIM..(i + 1) * ACTION_DIM]))
+        });
+        res?;
+        self.gather();
+        Ok(())
+    }
+
+    fn obs(&self, _: usize) -> &[f32] {
+        &self.obs
+    }
+    fn state(&self) -> &[f32] {
+        &self.obs
+    }
+    fn rewards(&self, _: usize) -> &[f64] {
+        &self.rewards
+    }
+    fn terminated(&self) -> &[bool] {
+        &self.terminated
+    }
+    fn truncated(&self) -> &[bool] {
+        &self.truncated
+    }
+    fn final_obs(&self, _: usize, env: usize) -> Option<&[f32]> {
+        self.envs.get(env)?.final_obs.as_ref().map(|o| o.as_slice())
+    }
+    fn final_state(&self, env: usize) -> Option<&[f32]> {
+        self.final_obs(0, env)
+    }
+}
