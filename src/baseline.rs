@@ -22,12 +22,19 @@
 //! **Interface = the Co-jump robot's.** The solo robot observes the same 52-d
 //! [`robot_observation`] (proprioception, command, target object) and acts through the same
 //! `q* = q̃ + β u` PD of its `env.launcher` / `env.jumper` settings at the same policy rate, so
-//! its exported policy drops into the Co-jump scene unchanged. A jump command is
-//! [`Command::ballistic`] to a flat landing pad (the target object) with a commanded apex:
-//! exactly how the Co-jump env commands Robot J towards the platform. Heights are stated as
-//! multiples of the robot's standing height so one setting serves Go1, Go2, Aliengo and Js01.
+//! its exported policy runs in the Co-jump scene with no change of interface — together with
+//! its action filter, recorded in the run's `baseline.json` (`action_filter_hz`), which
+//! deployment applies. A jump command is [`Command::ballistic`] to a flat landing pad (the
+//! target object) with a commanded apex: the form in which the Co-jump env commands Robot J
+//! towards the platform. The values are not the same: a solo robot only ever sees flat pads
+//! at ground level and apexes of 1.8–2.5 × its standing height, while Co-jump shows Robot J a
+//! 0.9–1.2 m box and an apex above its top — outside the training range, which is the point
+//! of the comparison. Heights are stated as multiples of the robot's standing height so one
+//! setting serves Go1, Go2, Aliengo and Js01. Atanassov's forward stage keeps the upwards
+//! task's scales and 3 s episodes (their forward task raises task_pos to 1500,
+//! task_max_height to 5000 and jumping to 200, over 4 s).
 //!
-//! **Deployment in Co-jump** ([`launcher_jump_command`]): Robot J keeps the Co-jump env's own
+//! **Deployment in Co-jump** ([`LauncherCommand`]): Robot J keeps the Co-jump env's own
 //! command (a ballistic jump onto the platform); Robot L, whose Co-jump command is "stay", is
 //! commanded its solo in-place jump at the top of its trained range, so that both robots run
 //! their baseline jump (the paper's baselines draw hundreds of watts from Robot L, which a
@@ -44,7 +51,7 @@ use cojump_core::spatial::{quaternion_xyzw_to_matrix, Vec3};
 use cojump_core::task::env::RobotSettings;
 use cojump_core::task::observation::{
     heading, projected_gravity, robot_observation, roll_pitch_yaw, wrap_angle, Ballistic, Command,
-    TargetObject, ACTION_DIM, OBS_DIM,
+    ObsLayout, TargetObject, ACTION_DIM, OBS_DIM,
 };
 use cojump_core::task::phase::feet_in_contact;
 use cojump_core::Model;
@@ -290,7 +297,7 @@ struct JumpState {
 #[derive(Debug, Clone, Copy)]
 struct Cmd {
     jump: bool,
-    /// World landing point (jumps) or walking velocity in the heading frame (walks).
+    /// World landing point (jumps) or world walking velocity (walks).
     xy: [f64; 2],
     apex: f64,
     yaw: f64,
@@ -592,38 +599,52 @@ fn jump_command(
     }
 }
 
-/// Robot L's baseline command in the Co-jump scene (see the [module docs](self)): an in-place
-/// jump to `rise` × its standing height above standing, written into the command and target
-/// blocks of its observation `obs` (computed from its true base pose `q`, velocity `v` and
-/// previous action, like the solo env's).
-#[allow(clippy::too_many_arguments)]
-pub fn launcher_jump_command(
-    q: &[f64],
-    v: &[f64],
-    map: &LegMap,
-    stance: &[f64; 12],
-    prev_action: &[f64; 12],
-    stand: f64,
-    rise: f64,
-    gravity: f64,
-    obs: &mut [f32; OBS_DIM],
-) {
-    let base = [q[0], q[1], q[2]];
-    let rot = quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]]);
-    let yaw = heading(&rot);
-    let c = jump_command(
-        &base,
-        [q[0], q[1]],
-        stand * (1.0 + rise),
-        stand,
-        gravity,
-        yaw,
-    );
-    let mut own = [0.0f32; OBS_DIM];
-    robot_observation(q, v, map, stance, prev_action, &c.obs, &c.pad, &mut own);
-    let r = cojump_core::task::observation::ObsLayout::COMMAND.start
-        ..cojump_core::task::observation::ObsLayout::TARGET.end;
-    obs[r.clone()].copy_from_slice(&own[r]);
+/// Robot L's baseline command in one Co-jump episode (see the [module docs](self)): an
+/// in-place jump to `rise` × its standing height above standing, fixed at the episode's start
+/// as the solo env fixes its command at reset (so drift and yaw error show in the target and
+/// yaw blocks as they did in training).
+#[derive(Debug, Clone, Copy)]
+pub struct LauncherCommand {
+    cmd: Command,
+    pad: TargetObject,
+}
+
+impl LauncherCommand {
+    /// The command from the launcher's pose `q` at the episode's start.
+    pub fn new(q: &[f64], stand: f64, rise: f64, gravity: f64) -> Self {
+        let base = [q[0], q[1], q[2]];
+        let yaw = heading(&quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]]));
+        let c = jump_command(
+            &base,
+            [q[0], q[1]],
+            stand * (1.0 + rise),
+            stand,
+            gravity,
+            yaw,
+        );
+        LauncherCommand {
+            cmd: c.obs,
+            pad: c.pad,
+        }
+    }
+
+    /// Writes the command and target blocks of the launcher's observation `obs` for its
+    /// current state `q`, `v`, as the solo env's observation would have them.
+    pub fn write(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        map: &LegMap,
+        stance: &[f64; 12],
+        obs: &mut [f32; OBS_DIM],
+    ) {
+        let mut own = [0.0f32; OBS_DIM];
+        robot_observation(
+            q, v, map, stance, &[0.0; 12], &self.cmd, &self.pad, &mut own,
+        );
+        let r = ObsLayout::COMMAND.start..ObsLayout::TARGET.end;
+        obs[r.clone()].copy_from_slice(&own[r]);
+    }
 }
 
 fn gauss(err2: f64, sigma: f64) -> f64 {
@@ -666,8 +687,10 @@ impl One {
                 yaw,
             )
         } else {
-            let vx = rng.uniform(c.s.walk_x[0], c.s.walk_x[1]);
-            let vy = rng.uniform(-c.s.walk_y, c.s.walk_y);
+            let hx = rng.uniform(c.s.walk_x[0], c.s.walk_x[1]);
+            let hy = rng.uniform(-c.s.walk_y, c.s.walk_y);
+            // Sampled in the heading frame, stored in the world frame as `Command` wants.
+            let (vx, vy) = (cs * hx - sn * hy, sn * hx + cs * hy);
             Cmd {
                 jump: false,
                 xy: [vx, vy],
@@ -723,6 +746,10 @@ impl One {
         }
         self.pd.target.copy_from_slice(&self.target);
         let (mut energy, mut torque2) = (0.0, 0.0);
+        // Largest non-foot contact force over the substeps (an impact must not slip between
+        // policy steps): trunk, hips and thighs (OmniNet's set); plus calves and board
+        // (Atanassov's).
+        let (mut hit_upper, mut hit_all) = (0.0f64, 0.0f64);
         for _ in 0..c.k.substeps {
             self.pd
                 .torques(self.backend.q(0), self.backend.v(0), &mut self.tau);
@@ -733,6 +760,10 @@ impl One {
                 energy += (t * v[c.k.v0 + k]).abs();
                 torque2 += t * t;
             }
+            let r = self.backend.contacts(0);
+            let upper = r.base.norm() + r.hips.norm() + r.thighs.norm();
+            hit_upper = hit_upper.max(upper);
+            hit_all = hit_all.max(upper + r.calves.norm() + r.board.norm());
         }
         energy /= f64::from(c.k.substeps);
         torque2 /= f64::from(c.k.substeps);
@@ -753,7 +784,6 @@ impl One {
         // foot is no flight.
         let feet: [bool; 4] = core::array::from_fn(|f| raw[f] || self.last_contact[f]);
         self.last_contact = raw;
-        let body_force = rep.base.norm() + rep.hips.norm() + rep.thighs.norm();
         let collisions = [rep.base, rep.hips, rep.thighs, rep.calves]
             .iter()
             .filter(|f| f.norm() > 0.1)
@@ -800,6 +830,7 @@ impl One {
         let cmd = self.cmd;
         let land_err2 = (js.landing[0] - cmd.xy[0]).powi(2) + (js.landing[1] - cmd.xy[1]).powi(2);
         let yaw_err = wrap_angle(js.landing_yaw - cmd.yaw);
+        let yaw_now_err = wrap_angle(yaw - cmd.yaw);
         let rpy = roll_pitch_yaw(&rot);
         let t = self.steps as f64 * pdt;
         let tilt = (-g[2]).clamp(-1.0, 1.0).acos();
@@ -807,10 +838,10 @@ impl One {
         let (terminated, reward_live) = match c.s.method {
             Method::Atanassov => {
                 let moved2 = (xy[0] - js.landing[0]).powi(2) + (xy[1] - js.landing[1]).powi(2);
-                let term = body_force > 1.0
+                let term = hit_all > 1.0
                     || z < 0.5 * c.k.stand
                     || tilt > 0.8
-                    || (js.has_jumped && (land_err2 > 0.04 || yaw_err.abs() > 0.5))
+                    || (js.has_jumped && (land_err2 > 0.04 || yaw_now_err.abs() > 0.5))
                     || (js.has_jumped && !landed_now && moved2 > 0.01);
                 let mut pos = 0.0;
                 if in_first_flight {
@@ -825,7 +856,7 @@ impl One {
                             (xy[0] - cmd.xy[0]).powi(2) + (xy[1] - cmd.xy[1]).powi(2),
                             0.001,
                         );
-                    pos += 3.0 * gauss(yaw_err * yaw_err, 0.05);
+                    pos += 3.0 * gauss(yaw_now_err * yaw_now_err, 0.05);
                 }
                 let neg = -0.2 * rate
                     - 10.0 * limit_excess
@@ -835,19 +866,24 @@ impl One {
                 (term, (pos * pdt, neg * pdt))
             }
             Method::OmniNet => {
-                let term = body_force > 0.2 || rpy[0].abs() > 2.4;
+                let term = hit_upper > 0.2 || rpy[0].abs() > 2.4;
                 let mut r = 0.0;
-                if cmd.jump && landed_now && (js.max_z - cmd.apex).abs() <= 0.04 {
-                    r += 40.0;
-                }
                 if cmd.jump && js.has_jumped {
+                    if (js.max_z - cmd.apex).abs() <= 0.04 {
+                        r += 40.0;
+                    }
                     r += 2.0 * gauss((js.max_z - cmd.apex).powi(2), 0.05);
                 }
-                let vh = [
-                    vw.x * yaw.cos() + vw.y * yaw.sin(),
-                    -vw.x * yaw.sin() + vw.y * yaw.cos(),
-                ];
-                let vc = cmd.obs.velocity_xy;
+                let (sy, cy) = yaw.sin_cos();
+                let vh = [vw.x * cy + vw.y * sy, -vw.x * sy + vw.y * cy];
+                // The command's velocity is world-frame; a jump's is its flight's, tracked in
+                // flight only (standing still before and after).
+                let cw = if cmd.jump && !in_first_flight {
+                    [0.0; 2]
+                } else {
+                    cmd.obs.velocity_xy
+                };
+                let vc = [cw[0] * cy + cw[1] * sy, -cw[0] * sy + cw[1] * cy];
                 r += 1.0 * gauss((vh[0] - vc[0]).powi(2) + (vh[1] - vc[1]).powi(2), 0.25);
                 r += 0.5 * gauss(wz * wz, 0.25);
                 r -= 0.4 * (g[0] * g[0] + g[1] * g[1]);
@@ -915,7 +951,8 @@ impl One {
                     && err <= 0.2
                     && rise >= 0.8 * commanded
                     && z >= 0.5 * c.k.stand
-                    && tilt <= 0.8,
+                    && tilt <= 0.8
+                    && hit_all <= 1.0,
                 terminated: self.terminated,
             });
             self.final_obs = Some(self.obs);

@@ -146,17 +146,8 @@ fn the_co_jump_launcher_command_is_the_solo_in_place_jump() {
     let q = cojump::core::scenes::standing_configuration(&l, &stance, 0.0, 0.0, 0.0).unwrap();
     let v = vec![0.0; q.len() - 1];
     let mut obs = [0.0f32; 52];
-    cojump::baseline::launcher_jump_command(
-        &q,
-        &v,
-        &map,
-        &stance,
-        &[0.0; 12],
-        e.stand_height(),
-        1.2,
-        9.81,
-        &mut obs,
-    );
+    let cmd = cojump::baseline::LauncherCommand::new(&q, e.stand_height(), 1.2, 9.81);
+    cmd.write(&q, &v, &map, &stance, &mut obs);
     assert!(
         obs[..42].iter().all(|&x| x == 0.0),
         "only the command and target blocks are written"
@@ -252,6 +243,23 @@ fn baseline_train_then_eval_together() {
         );
     }
     let (ls, js) = (l.to_str().unwrap(), j.to_str().unwrap());
+    // A finished run is not overwritten.
+    let (code, _, err) = cojump(&[
+        "baseline",
+        "--method",
+        "omninet",
+        "--robot",
+        "jumper",
+        "--iterations",
+        "1",
+        "--envs",
+        "2",
+        "--quiet",
+        "--out",
+        js,
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("already holds a baseline run"), "{err}");
     let (code, out, err) = cojump(&[
         "eval",
         "--launcher",
@@ -310,4 +318,43 @@ fn baseline_train_then_eval_together() {
     assert_eq!(code, 2);
     assert!(err.contains("--method ppo"), "{err}");
     let _ = std::fs::remove_dir_all(&root);
+}
+
+/// The Atanassov baseline teaches Robot L (Aliengo) in-place jumps well enough to open the
+/// forward stage: measured 904 iterations of 64 envs × 24 steps (1.4 M samples, ~4 min on 2
+/// cores), mean rise 0.50 m, success 0.26 at that point. Run with
+/// `cargo test --release --test baseline -- --ignored --nocapture`.
+#[test]
+#[ignore = "a 4-minute learning run"]
+fn atanassov_teaches_the_launcher_to_jump() {
+    use cojump::cli::baseline::baseline_ppo;
+    use cojump::trainers::Trainer;
+    let s = BaselineSettings::new(Method::Atanassov, Role::Launcher);
+    let mut env = baseline_env(&cfg(), s, 64, 0, 2).unwrap();
+    let mut t = Trainer::new(baseline_ppo(Method::Atanassov, 0, 2), &env).unwrap();
+    env.reset().unwrap();
+    let started = std::time::Instant::now();
+    let mut best_rise = 0.0f64;
+    for it in 1..=1500 {
+        t.iterate(&mut env).unwrap();
+        let ended = env.take_ended();
+        let jumps: Vec<_> = ended.iter().filter(|e| e.jump).collect();
+        if !jumps.is_empty() {
+            let rise = jumps.iter().map(|e| e.rise).sum::<f64>() / jumps.len() as f64;
+            best_rise = best_rise.max(rise);
+        }
+        if it % 100 == 0 {
+            println!(
+                "it {it}: stage {}, best mean rise {best_rise:.3} m, {:.0} s",
+                env.stage(),
+                started.elapsed().as_secs_f64()
+            );
+        }
+        if env.stage() == 1 {
+            println!("forward stage opened at iteration {it}, best mean rise {best_rise:.3} m");
+            assert!(best_rise > 0.3, "{best_rise}");
+            return;
+        }
+    }
+    panic!("the forward stage never opened (best mean rise {best_rise:.3} m)");
 }

@@ -148,6 +148,12 @@ pub fn train_baseline(args: &BaselineArgs) -> Result<Value, CliError> {
             args.seed
         ))
     });
+    if dir.join(CHECKPOINT).exists() {
+        return Err(CliError(format!(
+            "{}: already holds a baseline run; choose another --out",
+            dir.display()
+        )));
+    }
     let mut env = baseline_env(&cfg, settings.clone(), args.envs, args.seed, args.threads)?;
     std::fs::create_dir_all(&dir).map_err(|e| CliError(format!("{}: {e}", dir.display())))?;
     write_atomic(&dir.join("config.toml"), &cfg.to_toml())?;
@@ -316,18 +322,24 @@ pub fn eval_baselines(
                 c.env.jumper,
             ),
         };
-        if spec.0 != spec.1 || mine != theirs || cfg.env.policy_dt() != c.env.policy_dt() {
+        if spec.0 != spec.1
+            || mine != theirs
+            || cfg.env.policy_dt() != c.env.policy_dt()
+            || cfg.env.action_clip != c.env.action_clip
+        {
             return Err(CliError(format!(
-                "{}: trained the {} as {} with {:?} at {} s per step; the Co-jump config has {} \
-                 with {:?} at {} s",
+                "{}: trained the {} as {} with {:?} at {} s per step (action clip {}); the Co-jump \
+                 config has {} with {:?} at {} s (clip {})",
                 dir.display(),
                 role.name(),
                 spec.1,
                 theirs,
                 c.env.policy_dt(),
+                c.env.action_clip,
                 spec.0,
                 mine,
-                cfg.env.policy_dt()
+                cfg.env.policy_dt(),
+                cfg.env.action_clip
             )));
         }
     }

@@ -383,7 +383,7 @@ pub fn load_policies(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2]), CliErro
 }
 
 /// A baseline's Robot L command in the Co-jump scene: its solo in-place jump (see
-/// [`crate::baseline::launcher_jump_command`]).
+/// [`crate::baseline::LauncherCommand`]).
 #[derive(Debug, Clone)]
 pub struct LauncherJump {
     /// Robot L's joint map.
@@ -421,8 +421,11 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
     let mut got: Vec<EpisodeMetrics> = Vec::new();
     let mut steps = 0;
     let gravity = venv.task_params().gravity;
-    // Filter states per env and robot, restarted with each episode.
+    // Per env: the filter states of both robots and Robot L's baseline command, restarted
+    // with each episode.
     let mut filt = vec![[[0.0f64; ACTION_DIM]; 2]; n];
+    let mut lcmd: Vec<Option<crate::baseline::LauncherCommand>> = vec![None; n];
+    const L: usize = cojump_core::scenes::LAUNCHER;
     while got.len() < episodes {
         steps += 1;
         if steps > max_steps {
@@ -430,20 +433,14 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
         }
         let out = venv.output();
         for i in 0..n {
+            let e = venv.env(i);
             let mut ol = out.obs_l[i];
             if let Some(lj) = &pols.launcher_jump {
-                let b = venv.env(i).backend();
-                crate::baseline::launcher_jump_command(
-                    b.q(cojump_core::scenes::LAUNCHER),
-                    b.v(cojump_core::scenes::LAUNCHER),
-                    &lj.map,
-                    &lj.stance,
-                    &[0.0; 12],
-                    lj.stand,
-                    lj.rise,
-                    gravity,
-                    &mut ol,
-                );
+                let b = e.backend();
+                let c = lcmd[i].get_or_insert_with(|| {
+                    crate::baseline::LauncherCommand::new(b.q(L), lj.stand, lj.rise, gravity)
+                });
+                c.write(b.q(L), b.v(L), &lj.map, &lj.stance, &mut ol);
             }
             pols.policies[0]
                 .act(&ol, &mut al[i])
@@ -451,9 +448,14 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
             pols.policies[1]
                 .act(&out.obs_j[i], &mut aj[i])
                 .map_err(|e| CliError(format!("jumper policy: {e}")))?;
+            // The env applies zeros while settling; the filter starts when the robot may act,
+            // from rest, as in its solo training.
+            if e.step_count() < e.settle_steps() {
+                continue;
+            }
+            let clip = e.settings().action_clip;
             for (r, a) in [&mut al[i], &mut aj[i]].into_iter().enumerate() {
                 if let Some(f) = &pols.filters[r] {
-                    let clip = venv.env(i).settings().action_clip;
                     let u: [f64; ACTION_DIM] =
                         std::array::from_fn(|k| f64::from(a[k]).clamp(-clip, clip));
                     f.apply(&mut filt[i][r], &u);
@@ -464,9 +466,10 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
             }
         }
         let out = venv.step(&al, &aj).map_err(|e| CliError(e.to_string()))?;
-        for (i, f) in filt.iter_mut().enumerate() {
+        for i in 0..n {
             if out.done(i) {
-                *f = [[0.0; ACTION_DIM]; 2];
+                filt[i] = [[0.0; ACTION_DIM]; 2];
+                lcmd[i] = None;
             }
         }
         for m in out.metrics.iter().flatten() {

@@ -265,6 +265,16 @@ impl Trainer {
     /// # Errors
     /// As [`Trainer::load`].
     pub fn load_bytes(&mut self, bytes: &[u8]) -> Result<serde_json::Value, CheckpointError> {
+        self.load_image(bytes, false)
+    }
+
+    /// [`Trainer::load_bytes`]; with `policy_only`, the env count and the per-env episode
+    /// trackers are neither checked nor loaded (a trainer built only to read the networks).
+    fn load_image(
+        &mut self,
+        bytes: &[u8],
+        policy_only: bool,
+    ) -> Result<serde_json::Value, CheckpointError> {
         let (st, meta) = read_meta(bytes)?;
         if meta.config.mode != self.config.mode {
             return Err(mismatch("mode", self.config.mode, meta.config.mode));
@@ -290,7 +300,7 @@ impl Trainer {
         if self.config.mode == Mode::Mappo && meta.dims.state_dim != d.state_dim {
             return Err(mismatch("state_dim", d.state_dim, meta.dims.state_dim));
         }
-        if meta.dims.num_envs != d.num_envs {
+        if !policy_only && meta.dims.num_envs != d.num_envs {
             return Err(mismatch("num_envs", d.num_envs, meta.dims.num_envs));
         }
         if meta.agents.len() != self.agents.len() {
@@ -369,7 +379,7 @@ impl Trainer {
                     am.value_scaler.dim(),
                 ));
             }
-            if am.ep_ret.len() != d.num_envs {
+            if !policy_only && am.ep_ret.len() != d.num_envs {
                 return Err(mismatch(
                     format!("agent {a} episode trackers"),
                     d.num_envs,
@@ -387,7 +397,7 @@ impl Trainer {
                 meta.state_scaler.dim(),
             ));
         }
-        if meta.ep_len.len() != d.num_envs {
+        if !policy_only && meta.ep_len.len() != d.num_envs {
             return Err(mismatch(
                 "episode length trackers",
                 d.num_envs,
@@ -424,14 +434,18 @@ impl Trainer {
             ag.obs_scaler.refresh();
             ag.value_scaler = am.value_scaler;
             ag.value_scaler.refresh();
-            ag.ep_ret = am.ep_ret;
+            if !policy_only {
+                ag.ep_ret = am.ep_ret;
+            }
         }
         self.state_scaler = meta.state_scaler;
         self.state_scaler.refresh();
         self.rng = rng;
         self.iteration = meta.iteration;
         self.total_samples = meta.total_samples;
-        self.ep_len = meta.ep_len;
+        if !policy_only {
+            self.ep_len = meta.ep_len;
+        }
         Ok(meta.extra)
     }
 }
@@ -548,37 +562,61 @@ pub fn read_policies_bytes(
         ))
         .into());
     }
-    // The metadata is not covered by the tensor checksum: bound what it makes us allocate.
-    let width: usize = meta.dims.obs_dims.iter().sum::<usize>() + meta.dims.state_dim;
-    let cells = (meta.dims.num_envs as u128)
-        * (meta.config.rollout as u128)
-        * (width as u128 + 4 * meta.dims.num_agents() as u128);
-    let widest = meta
-        .dims
-        .obs_dims
-        .iter()
-        .chain(&meta.dims.action_dims)
-        .chain(&meta.config.actor_hidden)
-        .chain(&meta.config.critic_hidden)
-        .chain(std::iter::once(&meta.dims.state_dim))
-        .copied()
-        .max()
-        .unwrap_or(0) as u128;
-    let layers = (meta.config.actor_hidden.len() + meta.config.critic_hidden.len() + 2) as u128;
-    let params = widest * widest * layers * meta.dims.num_agents() as u128;
-    if meta.dims.num_envs == 0 || cells > 1 << 32 || params > 1 << 30 {
+    // The metadata is not covered by the tensor checksum: before building anything, its
+    // network sizes must match the tensors actually in the file (which bounds them by the
+    // file's size), and the rollout buffers of a one-env trainer must be modest.
+    let (st, _) = read_meta(bytes)?;
+    let d = &meta.dims;
+    let count = |sizes: &[usize]| -> u128 {
+        sizes
+            .windows(2)
+            .map(|w| w[0] as u128 * w[1] as u128 + w[1] as u128)
+            .sum()
+    };
+    for a in 0..d.num_agents() {
+        let mut actor = vec![d.obs_dims[a]];
+        actor.extend_from_slice(&meta.config.actor_hidden);
+        actor.push(d.action_dims[a]);
+        let critic_in = if meta.config.mode == Mode::Mappo {
+            d.state_dim
+        } else {
+            d.obs_dims[a]
+        };
+        let mut critic = vec![critic_in];
+        critic.extend_from_slice(&meta.config.critic_hidden);
+        critic.push(1);
+        for (name, sizes) in [("actor", &actor), ("critic", &critic)] {
+            let t = format!("agent{a}.{name}");
+            let view = st
+                .tensor(&t)
+                .map_err(|e| CheckpointError::Corrupt(format!("tensor {t}: {e}")))?;
+            if view.shape().iter().map(|&x| x as u128).product::<u128>() != count(sizes) {
+                return Err(mismatch(
+                    format!("tensor {t} length for sizes {sizes:?}"),
+                    count(sizes),
+                    view.shape().to_vec(),
+                )
+                .into());
+            }
+        }
+    }
+    let width: u128 = d.obs_dims.iter().map(|&x| x as u128).sum::<u128>()
+        + d.action_dims.iter().map(|&x| x as u128).sum::<u128>()
+        + d.state_dim as u128;
+    if (meta.config.rollout as u128) * (width + 8) > 1 << 28 {
         return Err(CheckpointError::Corrupt(format!(
-            "metadata dims: {} envs × rollout {} × width {width}, networks up to {widest} wide: \
-             not a real run",
-            meta.dims.num_envs, meta.config.rollout
+            "metadata: rollout {} × width {width} is not a real run",
+            meta.config.rollout
         ))
         .into());
     }
     let mut config = meta.config;
     config.threads = 1;
-    let env = ShapeOnly(meta.dims);
+    let mut dims = meta.dims;
+    dims.num_envs = 1;
+    let env = ShapeOnly(dims);
     let mut t = Trainer::new(config, &env)?;
-    let extra = t.load_bytes(bytes)?;
+    let extra = t.load_image(bytes, true)?;
     let pols = (0..env.num_agents())
         .map(|a| t.export_policy(a))
         .collect::<Result<Vec<_>>>()?;
