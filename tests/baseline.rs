@@ -320,12 +320,12 @@ fn baseline_train_then_eval_together() {
     let _ = std::fs::remove_dir_all(&root);
 }
 
-/// The Atanassov baseline teaches Robot L (Aliengo) in-place jumps well enough to open the
-/// forward stage: measured 904 iterations of 64 envs × 24 steps (1.4 M samples, ~4 min on 2
-/// cores), mean rise 0.50 m, success 0.26 at that point. Run with
-/// `cargo test --release --test baseline -- --ignored --nocapture`.
+/// The Atanassov baseline teaches Robot L (Aliengo) in-place jumps well enough to open its
+/// forward stage (≥ 50 % success over 256 episodes: jumped, landed within 0.2 m, peak ≥ 80 % of
+/// the commanded rise, nothing but feet touching) within 400 iterations of 64 envs × 24 steps.
+/// Measured: iteration 97 (149 k samples, ~17 s on 2 cores), best mean rise 0.47 m.
+/// `cargo test --release --test baseline -- --nocapture` prints the curve.
 #[test]
-#[ignore = "a 4-minute learning run"]
 fn atanassov_teaches_the_launcher_to_jump() {
     use cojump::cli::baseline::baseline_ppo;
     use cojump::trainers::Trainer;
@@ -335,7 +335,7 @@ fn atanassov_teaches_the_launcher_to_jump() {
     env.reset().unwrap();
     let started = std::time::Instant::now();
     let mut best_rise = 0.0f64;
-    for it in 1..=1500 {
+    for it in 1..=400 {
         t.iterate(&mut env).unwrap();
         let ended = env.take_ended();
         let jumps: Vec<_> = ended.iter().filter(|e| e.jump).collect();
@@ -343,7 +343,7 @@ fn atanassov_teaches_the_launcher_to_jump() {
             let rise = jumps.iter().map(|e| e.rise).sum::<f64>() / jumps.len() as f64;
             best_rise = best_rise.max(rise);
         }
-        if it % 100 == 0 {
+        if it % 20 == 0 {
             println!(
                 "it {it}: stage {}, best mean rise {best_rise:.3} m, {:.0} s",
                 env.stage(),
