@@ -408,7 +408,8 @@ pub struct EvalPolicies {
     pub filters: [Option<crate::baseline::ActionFilter>; 2],
 }
 
-/// Runs `episodes` episodes on `venv` with the deterministic actions of `pols`.
+/// Runs `episodes` episodes on `venv` with the deterministic actions of `pols`: env `i`'s
+/// episodes `i, i + n, i + 2n, …` of the set (independent of which episodes end first).
 fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
     venv: &mut VecEnv<B>,
     pols: &mut EvalPolicies,
@@ -425,6 +426,7 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
     // with each episode.
     let mut filt = vec![[[0.0f64; ACTION_DIM]; 2]; n];
     let mut lcmd: Vec<Option<crate::baseline::LauncherCommand>> = vec![None; n];
+    let mut finished = vec![0usize; n];
     const L: usize = cojump_core::scenes::LAUNCHER;
     while got.len() < episodes {
         steps += 1;
@@ -472,9 +474,14 @@ fn eval_episodes<B: cojump_core::backend::PhysicsBackend + Send>(
                 lcmd[i] = None;
             }
         }
-        for m in out.metrics.iter().flatten() {
-            if got.len() < episodes {
-                got.push(*m);
+        // Env i contributes its k-th episode only where k·n + i < episodes: a fixed set of
+        // episodes, not the first to finish (which over-samples short, failed ones).
+        for (i, m) in out.metrics.iter().enumerate() {
+            if let Some(m) = m {
+                if finished[i] * n + i < episodes {
+                    got.push(*m);
+                }
+                finished[i] += 1;
             }
         }
     }
