@@ -67,8 +67,12 @@ enum Command {
         #[arg(long)]
         iterations: Option<u64>,
         /// Continue the run in this directory.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "init_from")]
         resume: Option<PathBuf>,
+        /// Start a new run from another run's networks and normalisers (the paper's
+        /// fine-tuning: e.g. --config aliengo-go2-finetune --init-from runs/<base run>).
+        #[arg(long)]
+        init_from: Option<PathBuf>,
         /// Seed of envs, networks and sampling.
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -246,6 +250,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             out,
             iterations,
             resume,
+            init_from,
             seed,
             quiet,
         } => {
@@ -257,6 +262,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
                 out,
                 iterations,
                 resume,
+                init_from,
                 seed,
                 quiet,
             };

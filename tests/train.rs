@@ -222,3 +222,72 @@ fn bad_training_input_is_refused_in_one_line() {
     assert_eq!(code, 2);
     assert!(err.contains("--backend mujoco"), "{err}");
 }
+
+/// `train --init-from`: a new run (its own config — here another jumper and env count — its
+/// own counters) starting from another run's networks and normalisers, the paper's
+/// fine-tuning protocol.
+#[test]
+fn init_from_starts_a_new_run_from_another_runs_networks() {
+    let d = dir("init-from");
+    let cfg = d.join("tiny.toml");
+    std::fs::write(&cfg, TINY).unwrap();
+    let go2 = d.join("tiny-go2.toml");
+    std::fs::write(
+        &go2,
+        format!("{TINY}\n[robots]\njumper = \"go2\"\n")
+            .replace("name = \"tiny\"", "name = \"tiny-go2\"")
+            .replace("envs = 2", "envs = 3"),
+    )
+    .unwrap();
+    let (base, fine, other) = (d.join("base"), d.join("fine"), d.join("other"));
+    let run = |config: &Path, out: &Path, extra: &[&str]| {
+        let mut args = vec![
+            "train",
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--threads",
+            "1",
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        cojump(&args)
+    };
+    let (code, _, err) = run(&cfg, &base, &["--iterations", "2"]);
+    assert_eq!(code, 0, "{err}");
+    let base_s = base.to_str().unwrap();
+    let (code, _, err) = run(&go2, &fine, &["--iterations", "0", "--init-from", base_s]);
+    assert_eq!(code, 0, "{err}");
+    // Before any update the new run's policies are the base run's, byte for byte.
+    let read = |run: &Path| {
+        cojump::trainers::checkpoint::read_policies(run.join("checkpoint.safetensors"))
+            .unwrap()
+            .0
+            .iter()
+            .map(|p| p.to_bytes())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(read(&fine), read(&base));
+    let p: Value = serde_json::from_str(
+        &std::fs::read_to_string(fine.join("progress.json")).unwrap_or_else(|_| "{}".into()),
+    )
+    .unwrap();
+    assert!(p.get("iteration").is_none_or(|i| i == 0), "a new run: {p}");
+    // Other network sizes are refused, naming them.
+    let wide = d.join("wide.toml");
+    std::fs::write(
+        &wide,
+        TINY.replace("actor_hidden = [16, 16]", "actor_hidden = [32]"),
+    )
+    .unwrap();
+    let (code, _, err) = run(&wide, &other, &["--iterations", "0", "--init-from", base_s]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--init-from") && err.contains("actor"),
+        "{err}"
+    );
+    let (code, _, err) = run(&cfg, &other, &["--resume", base_s, "--init-from", base_s]);
+    assert_ne!(code, 0);
+    assert!(err.contains("cannot be used with"), "{err}");
+}

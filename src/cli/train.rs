@@ -100,6 +100,8 @@ pub struct TrainArgs {
     pub iterations: Option<u64>,
     /// Resume from this run directory.
     pub resume: Option<PathBuf>,
+    /// Start a new run from this run directory's networks and scalers (fine-tuning).
+    pub init_from: Option<PathBuf>,
     /// Seed (envs, networks, sampling).
     pub seed: u64,
     /// Print nothing per iteration.
@@ -220,7 +222,13 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         write_atomic(&dir.join("config.toml"), &resolved.to_toml())?;
         write_atomic(&csv, &format!("{}\n", csv_header()))?;
         env.reset().map_err(|e| CliError(e.to_string()))?;
-        Trainer::new(ppo, &env).map_err(|e| CliError(e.to_string()))?
+        let mut t = Trainer::new(ppo, &env).map_err(|e| CliError(e.to_string()))?;
+        if let Some(src) = &args.init_from {
+            let p = src.join(CHECKPOINT);
+            t.init_from(&p)
+                .map_err(|e| CliError(format!("--init-from {}: {e}", p.display())))?;
+        }
+        t
     };
 
     let stop = Arc::new(AtomicBool::new(false));

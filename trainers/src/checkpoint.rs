@@ -268,6 +268,42 @@ impl Trainer {
         self.load_image(bytes, false)
     }
 
+    /// Starts this (fresh) trainer from another run's networks — the paper's fine-tuning
+    /// protocol (a new robot, the same observation and action sizes): actors, critics, log-stds
+    /// and the observation, state and value scalers come from the checkpoint; the optimiser
+    /// state, learning rates, counters and RNG stay this trainer's own (a new run). The
+    /// checkpoint's env count may differ.
+    ///
+    /// # Errors
+    /// As [`Trainer::load`] (mode, sizes, corruption); nothing changes on error.
+    pub fn init_from(&mut self, path: impl AsRef<Path>) -> Result<()> {
+        let path = path.as_ref();
+        let bytes = fs::read(path).map_err(|source| CheckpointError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let keep_rng = self.rng.clone();
+        let (keep_it, keep_samples) = (self.iteration, self.total_samples);
+        self.load_image(&bytes, true)?;
+        self.rng = keep_rng;
+        self.iteration = keep_it;
+        self.total_samples = keep_samples;
+        let lr = self.config.learning_rate;
+        for ag in &mut self.agents {
+            for adam in [
+                &mut ag.adam_actor,
+                &mut ag.adam_critic,
+                &mut ag.adam_log_std,
+            ] {
+                adam.t = 0;
+                adam.m.iter_mut().for_each(|x| *x = 0.0);
+                adam.v.iter_mut().for_each(|x| *x = 0.0);
+            }
+            ag.lr = lr;
+        }
+        Ok(())
+    }
+
     /// [`Trainer::load_bytes`]; with `policy_only`, the env count and the per-env episode
     /// trackers are neither checked nor loaded (a trainer built only to read the networks).
     fn load_image(
