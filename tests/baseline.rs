@@ -1,10 +1,13 @@
 //! The single-agent baselines: their solo envs obey their reward designs, and two solo
 //! policies run together in the Co-jump scene.
 
+mod common;
+
 use cojump::baseline::{BaselineJump, BaselineSettings, EpisodeEnd, Method, Role};
 use cojump::cli::baseline::baseline_env;
 use cojump::config::TaskConfig;
 use cojump::trainers::MultiAgentVecEnv;
+use common::cojump;
 
 fn cfg() -> TaskConfig {
     TaskConfig::load(cojump::config::DEFAULT_PRESET).unwrap()
@@ -178,25 +181,11 @@ fn bad_baseline_settings_are_named() {
     assert!(err.contains("baseline.rise"), "{err}");
 }
 
-fn cojump(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cojump"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
 /// `cojump baseline` for each robot, then `cojump eval --launcher --jumper`: the two solo
 /// policies run together in the Co-jump scene and give the table's columns.
 #[test]
 fn baseline_train_then_eval_together() {
-    let root = std::env::temp_dir().join(format!("cojump-baseline-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&root);
+    let root = common::scratch("baseline", "cli");
     let (l, j) = (root.join("l"), root.join("j"));
     for (robot, d, method) in [("launcher", &l, "atanassov"), ("jumper", &j, "omninet")] {
         let (code, out, err) = cojump(&[

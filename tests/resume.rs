@@ -3,8 +3,9 @@
 //! final checkpoint equal an uninterrupted run's, and a checkpoint of another setup is refused.
 #![cfg(feature = "native")]
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use cojump::config::TaskConfig;
 use cojump::core::backend::PhysicsBackend;
@@ -187,23 +188,8 @@ fn restore_refuses_mismatched_checkpoints() {
     assert!((0..2).all(|i| b.steps_in_flight(i) == 0));
 }
 
-fn cojump(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_cojump"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cojump-resume-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("resume", name)
 }
 
 /// 1 s episodes (50 steps), 8-step rollouts: 4 iterations end inside every episode, 8 go
@@ -267,7 +253,7 @@ fn cli_resume_continues_bit_for_bit() {
     let cfg = d.join("tiny.toml");
     std::fs::write(&cfg, TINY).unwrap();
     let train = |out: &Path, iterations: &str| {
-        let (code, err) = cojump(&[
+        let (code, _, err) = common::cojump(&[
             "train",
             "--config",
             cfg.to_str().unwrap(),
@@ -299,7 +285,7 @@ fn cli_resume_continues_bit_for_bit() {
     assert!(steps.iter().any(|&s| s > 0), "{steps:?}");
 
     // No --seed: a resumed run keeps its own.
-    let (code, err) = cojump(&[
+    let (code, _, err) = common::cojump(&[
         "train",
         "--resume",
         split.to_str().unwrap(),

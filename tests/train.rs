@@ -3,29 +3,15 @@
 //! checkpoint, and bad input is refused in one line.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+mod common;
 
 use cojump::core::policy::{MlpPolicy, Policy};
+use common::cojump;
 use serde_json::Value;
 
-fn cojump(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_cojump"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cojump-train-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("train", name)
 }
 
 const TINY: &str = r#"

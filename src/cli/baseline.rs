@@ -14,14 +14,13 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use cojump_core::legs::LegMap;
-use cojump_core::metrics::Aggregate;
 use cojump_core::policy::MlpPolicy;
 use cojump_core::scenes::{default_stance, standing_configuration};
 use cojump_trainers::{Mode, MultiAgentVecEnv, PpoConfig, Trainer, ValueClip};
 use serde_json::{json, Value};
 
 use super::sim::{write_atomic, write_atomic_bytes};
-use super::train::{eval_params, evaluate, EvalPolicies, LauncherJump};
+use super::train::{eval_params, eval_report, evaluate, EvalPolicies, LauncherJump};
 use super::CliError;
 use crate::baseline::{ActionFilter, BaselineJump, BaselineSettings, EpisodeEnd, Method, Role};
 use crate::config::TaskConfig;
@@ -369,27 +368,18 @@ pub fn eval_baselines(
     } else {
         format!("{} + {}", set_l.method.name(), set_j.method.name())
     };
-    let doc = json!({
-        "launcher": launcher.display().to_string(),
-        "jumper": jumper.display().to_string(),
-        "config": cfg.name,
-        "method": label,
-        "backend": backend,
-        "episodes_per_seed": episodes,
-        "seeds": seeds,
-        "target_height_max": params.target_height_max,
-        "over_seeds": serde_json::to_value(over).unwrap_or(Value::Null),
-        "per_seed": serde_json::to_value(&per_seed).unwrap_or(Value::Null),
-    });
-    if !as_json {
-        println!("{}", Aggregate::table_header());
-        println!(
-            "{}",
-            over.table_row(
-                &format!("{} (baseline {label}, {backend})", cfg.name),
-                params.target_height_max
-            )
-        );
-    }
-    Ok(doc)
+    Ok(eval_report(
+        json!({
+            "launcher": launcher.display().to_string(),
+            "jumper": jumper.display().to_string(),
+        }),
+        &cfg,
+        &label,
+        &format!("{} (baseline {label}, {backend})", cfg.name),
+        backend,
+        (episodes, seeds),
+        &params,
+        (&over, &per_seed),
+        as_json,
+    ))
 }

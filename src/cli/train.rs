@@ -614,28 +614,52 @@ pub fn eval(
         filters: [None, None],
     };
     let (over, per_seed) = evaluate(&cfg, &mut pols, &params, backend, episodes, seeds, threads)?;
-    let doc = json!({
-        "run": dir.display().to_string(),
+    Ok(eval_report(
+        json!({ "run": dir.display().to_string() }),
+        &cfg,
+        "mappo",
+        &format!("{} (MAPPO, {backend})", cfg.name),
+        backend,
+        (episodes, seeds),
+        &params,
+        (&over, &per_seed),
+        as_json,
+    ))
+}
+
+/// The JSON document of an evaluation (`sources` — the run directories — plus the config,
+/// method, backend, sizes, platform height and the aggregates), and, unless `as_json`, the
+/// paper's table row printed under `row`.
+#[allow(clippy::too_many_arguments)]
+pub fn eval_report(
+    sources: Value,
+    cfg: &TaskConfig,
+    method: &str,
+    row: &str,
+    backend: &str,
+    (episodes, seeds): (usize, u64),
+    params: &cojump_core::curriculum::TaskParams,
+    (over, per_seed): (&Aggregate, &[Aggregate]),
+    as_json: bool,
+) -> Value {
+    let mut doc = json!({
         "config": cfg.name,
-        "method": "mappo",
+        "method": method,
         "backend": backend,
         "episodes_per_seed": episodes,
         "seeds": seeds,
         "target_height_max": params.target_height_max,
         "over_seeds": serde_json::to_value(over).unwrap_or(Value::Null),
-        "per_seed": serde_json::to_value(&per_seed).unwrap_or(Value::Null),
+        "per_seed": serde_json::to_value(per_seed).unwrap_or(Value::Null),
     });
+    if let (Some(d), Value::Object(src)) = (doc.as_object_mut(), sources) {
+        d.extend(src);
+    }
     if !as_json {
         println!("{}", Aggregate::table_header());
-        println!(
-            "{}",
-            over.table_row(
-                &format!("{} (MAPPO, {backend})", cfg.name),
-                params.target_height_max
-            )
-        );
+        println!("{}", over.table_row(row, params.target_height_max));
     }
-    Ok(doc)
+    doc
 }
 
 /// `cojump export`: writes `launcher.cjpol`, `jumper.cjpol` and `policy.json` (what a robot's
