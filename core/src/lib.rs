@@ -16,31 +16,42 @@
 
 extern crate alloc;
 
-pub mod aba;
-pub mod actuator;
-pub mod backend;
-pub mod configuration;
-pub mod contact;
-pub mod crba;
-pub mod curriculum;
-pub mod data;
-pub mod energy;
+// The layers, bottom-up; each imports only from the ones above it in this list.
+
+// Foundations: the error type and scalar math with and without std.
 pub mod error;
-pub mod jacobian;
-pub mod kinematics;
-pub mod legs;
 pub mod math;
-pub mod metrics;
-pub mod model;
-/// Deployment inference: the `Policy` trait and the exported MLP actor with its normaliser.
-pub mod policy;
-pub mod randomization;
-pub mod rnea;
-pub mod scenes;
+
+// Spatial algebra: SE(3), motions, forces, spatial inertias.
 pub mod spatial;
+
+// The robot: `Model` (immutable description) and `Data` (workspace), URDF loading, leg order.
+pub mod robot;
+
+// Featherstone's algorithms over `Model` + `Data`: kinematics, RNEA, CRBA, ABA, Jacobians.
+pub mod dynamics;
+
+// What acts on the robot: PD actuators, and contact (geometry, the QP and its solvers).
+pub mod actuator;
+pub mod contact;
+
+// The interface every physics engine implements (`PhysicsBackend`).
+pub mod backend;
+
+// The Co-jump task over a backend: scenes, observations, phases, rewards, success,
+// curricula, domain randomisation, metrics.
 pub mod task;
+
+// Deployment inference: the `Policy` trait and the exported MLP actor with its normaliser.
+pub mod policy;
+
+// Short public paths, kept from before the layers were folders (`cojump_core::aba`,
+// `cojump_core::curriculum`, ...), so users' imports do not change.
+pub use dynamics::{aba, configuration, crba, energy, jacobian, kinematics, rnea};
 #[cfg(feature = "urdf")]
-pub mod urdf;
+pub use robot::urdf;
+pub use robot::{data, legs, model};
+pub use task::{curriculum, metrics, randomization, scenes};
 
 pub use data::Data;
 pub use error::{CoreError, Result};

@@ -1,4 +1,4 @@
-//! The paper's curricula (core/src/curriculum.rs): transitions exactly at their thresholds,
+//! The paper's curricula (core/src/task/curriculum.rs): transitions exactly at their thresholds,
 //! monotone parameters, exact final values, disabled curricula, checkpoint round trips and the
 //! transition log of a whole run.
 

@@ -6,11 +6,19 @@
 //! - [`success`]: standard and flip success of Robot J, termination checks;
 //! - [`reward`]: every term of the reward table, weighted per robot;
 //! - [`tolerance`]: dm_control's `f_tol`;
-//! - [`env`]: the single-scene episode (reset, step) over a physics backend.
+//! - [`mod@env`]: the single-scene episode (reset, step) over a physics backend;
+//! - [`scenes`]: the standard scenes (a robot standing, the Co-jump stack) and their placement;
+//! - [`curriculum`]: the paper's curricula behind the `Curriculum` trait;
+//! - [`randomization`]: the domain-randomisation table, sampled per episode;
+//! - [`metrics`]: the paper's evaluation metrics, accumulated per episode.
 
+pub mod curriculum;
 pub mod env;
+pub mod metrics;
 pub mod observation;
 pub mod phase;
+pub mod randomization;
 pub mod reward;
+pub mod scenes;
 pub mod success;
 pub mod tolerance;
