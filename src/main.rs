@@ -141,6 +141,9 @@ enum Command {
         /// Fix the platform height, m (the paper's table: 0.9 and 1.2).
         #[arg(long)]
         height: Option<f64>,
+        /// Fix the platform direction, degrees from the launcher's heading (0 … 180).
+        #[arg(long)]
+        yaw: Option<f64>,
         /// Episodes per seed.
         #[arg(long, default_value_t = 32)]
         episodes: usize,
@@ -414,6 +417,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             jumper,
             config,
             height,
+            yaw,
             episodes,
             seeds,
             first_seed,
@@ -430,6 +434,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
                 first_seed,
                 threads,
                 height,
+                yaw,
                 stage: stage.parse()?,
                 json,
                 replay,

@@ -6,9 +6,9 @@
 //! of `--episodes N` (default 32, as eval's): the same env seed, env index `K mod n` and
 //! env episode `K div n` (`n = min(N, 64)` envs), the same task parameters (`--stage`: the
 //! full task by default, `--height` fixing the platform height) and deterministic actions, so
-//! a checkpoint's replay is that eval episode (`eval --first-seed S` starts its seeds at `S`). `--yaw DEG` additionally pins the platform's direction (the env draws
-//! it as `u · target_yaw_max` from the episode's stream; a probe reset reads `u`, and the
-//! maximum is set to `yaw / u`: the rest of the episode's draws are unchanged).
+//! a checkpoint's replay is that eval episode (`eval --first-seed S` starts its seeds at `S`). `--yaw DEG` additionally pins the platform's direction (both ends of
+//! the yaw range set to it, as `cojump eval --yaw` does: the episode's other draws are
+//! unchanged, so it is that eval episode too).
 //!
 //! **Sources.** `--checkpoint DIR` (a `cojump train` run, its own config), `--policy DIR` (a
 //! `cojump export` folder: its own `config.toml`, or `--config`, which its `policy.json` is
@@ -24,7 +24,6 @@ use cojump_core::backend::{BackendError, PhysicsBackend, Scene};
 use cojump_core::curriculum::TaskParams;
 use cojump_core::policy::{MlpPolicy, Policy};
 use cojump_core::randomization::EpisodeRng;
-use cojump_core::task::env::CojumpEnv;
 use cojump_core::task::observation::{ACTION_DIM, OBS_DIM};
 use serde_json::{json, Value};
 
@@ -247,32 +246,6 @@ pub struct EpisodeSpec {
     pub stage: Stage,
 }
 
-/// `params` with episode `episode`'s platform yaw pinned to `yaw` rad (see the module docs).
-fn pin_yaw<B: PhysicsBackend>(
-    env: &mut CojumpEnv<B>,
-    params: &TaskParams,
-    episode: u64,
-    yaw: f64,
-) -> Result<TaskParams, CliError> {
-    let mut pinned = *params;
-    if yaw == 0.0 {
-        pinned.target_yaw_max = 0.0;
-        return Ok(pinned);
-    }
-    let mut probe = *params;
-    probe.target_yaw_max = 1.0;
-    env.set_next_episode(episode);
-    env.reset(&probe).map_err(env_err)?;
-    let u = env.target_yaw();
-    if u < 1e-6 {
-        return Err(CliError(format!(
-            "--yaw: episode {episode} draws no yaw to scale (u = {u}); pick another episode"
-        )));
-    }
-    pinned.target_yaw_max = yaw / u;
-    Ok(pinned)
-}
-
 /// Runs the episode `spec` of `src` on the backend `factory` builds, recording it.
 pub fn run_episode<B, F>(
     src: &mut Loaded,
@@ -298,20 +271,15 @@ where
     let cfg = &src.cfg;
     let run = super::train::EvalRun {
         height: spec.height,
+        yaw: spec.yaw_deg,
         stage: spec.stage,
         ..Default::default()
     };
-    let mut params = super::train::eval_params(cfg, &run, src.current)?;
+    let params = super::train::eval_params(cfg, &run, src.current)?;
     let n = super::train::eval_envs(spec.episodes);
     let (env_index, env_episode) = ((spec.episode % n) as u64, (spec.episode / n) as u64);
     let env_seed = super::train::eval_env_seed(spec.seed);
     let mut env = build_env(cfg, factory, env_seed, env_index)?;
-    if let Some(deg) = spec.yaw_deg {
-        if !(deg.is_finite() && deg >= 0.0) {
-            return Err(CliError(format!("--yaw must be finite and ≥ 0, got {deg}")));
-        }
-        params = pin_yaw(&mut env, &params, env_episode, deg.to_radians())?;
-    }
     env.set_next_episode(env_episode);
     let (mut obs_l, mut obs_j, _) = env.reset(&params).map_err(env_err)?;
     if let Some(deg) = spec.yaw_deg {

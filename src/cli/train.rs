@@ -663,6 +663,8 @@ pub struct EvalRun {
     pub threads: usize,
     /// Fixed platform height, m.
     pub height: Option<f64>,
+    /// Fixed platform direction, degrees from the launcher's heading.
+    pub yaw: Option<f64>,
     /// Which task parameters: the full task by default.
     pub stage: Stage,
     /// Print nothing (the caller prints JSON).
@@ -680,6 +682,7 @@ impl Default for EvalRun {
             first_seed: 0,
             threads: 2,
             height: None,
+            yaw: None,
             stage: Stage::Final,
             json: false,
             replay: None,
@@ -799,7 +802,8 @@ pub fn eval_env_seed(seed: u64) -> u64 {
 }
 
 /// The task parameters of `run.stage` (`current`: `current`, a run's curricula now), with the
-/// platform height fixed at `run.height` when given (the paper's Table I rows, 0.9 and 1.2 m).
+/// platform height fixed at `run.height` when given (the paper's Table I rows, 0.9 and 1.2 m)
+/// and its direction at `run.yaw` degrees.
 pub fn eval_params(
     cfg: &TaskConfig,
     run: &EvalRun,
@@ -822,6 +826,15 @@ pub fn eval_params(
         }
         params.target_height_min = h;
         params.target_height_max = h;
+    }
+    if let Some(deg) = run.yaw {
+        if !(deg.is_finite() && (0.0..=180.0).contains(&deg)) {
+            return Err(CliError(format!(
+                "--yaw must be finite and in [0, 180]°, got {deg}"
+            )));
+        }
+        params.target_yaw_min = deg.to_radians();
+        params.target_yaw_max = deg.to_radians();
     }
     Ok(params)
 }

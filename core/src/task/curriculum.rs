@@ -116,8 +116,15 @@ pub enum Counter {
 pub struct TaskParams {
     /// Gravitational acceleration magnitude, m/s² (gravity curriculum).
     pub gravity: f64,
-    /// Target yaw is sampled in [0, `target_yaw_max`], rad (target curriculum).
+    /// Target yaw is sampled in [`target_yaw_min`, `target_yaw_max`], rad; the target
+    /// curriculum owns the maximum.
+    ///
+    /// [`target_yaw_min`]: TaskParams::target_yaw_min
+    /// [`target_yaw_max`]: TaskParams::target_yaw_max
     pub target_yaw_max: f64,
+    /// Lower end of the sampled target yaw range, rad: 0 in training; `cojump eval --yaw`
+    /// pins the yaw by setting both ends (absent from older files: 0).
+    pub target_yaw_min: f64,
     /// Lower end of the sampled target height range, m (target curriculum).
     pub target_height_min: f64,
     /// Upper end of the sampled target height range, m (target curriculum).
@@ -144,6 +151,7 @@ impl Default for TaskParams {
         Self {
             gravity: 9.81,
             target_yaw_max: FRAC_PI_2,
+            target_yaw_min: 0.0,
             target_height_min: 0.8,
             target_height_max: 1.0,
             init_height: 0.77,

@@ -14,7 +14,7 @@
 //!   [`CojumpEnv::step`] allocates nothing of its own.
 //! - **Target.** A static box of `platform_size` × sampled height `h ~ U[target_height_min,
 //!   target_height_max]`, standing on the ground, its centre `target_standoff` from the
-//!   launcher's base along the sampled direction `θ ~ U[0, target_yaw_max]` (world yaw; the
+//!   launcher's base along the sampled direction `θ ~ U[target_yaw_min, target_yaw_max]` (world yaw; the
 //!   launcher faces +x) and the box yawed by `θ` so that a face looks at the launcher.
 //! - **Initial pose.** Robot L stands in its default pose at the origin, facing +x. Robot J
 //!   starts above the board, offset by the sampled stack offset and yaw, in the posture
@@ -752,7 +752,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         self.episode += 1;
         let smp = sample(&self.settings.randomization, &mut rng);
         let height = rng.uniform(params.target_height_min, params.target_height_max);
-        let yaw = rng.uniform(0.0, params.target_yaw_max);
+        let yaw = rng.uniform(params.target_yaw_min, params.target_yaw_max);
         let delay = rng.uniform(params.settling_delay_min, params.settling_delay_max);
         let (sy, cy) = crate::math::sin_cos(yaw);
         let d = self.settings.target_standoff;
@@ -1231,6 +1231,7 @@ fn check_params(p: &TaskParams) -> Result<(), CoreError> {
     let finite = [
         p.gravity,
         p.target_yaw_max,
+        p.target_yaw_min,
         p.target_height_min,
         p.target_height_max,
         p.init_height,
@@ -1253,8 +1254,11 @@ fn check_params(p: &TaskParams) -> Result<(), CoreError> {
             "need 0 < target_height_min ≤ target_height_max",
         ));
     }
-    if p.target_yaw_max < 0.0 {
-        return Err(invalid("task params.target_yaw_max", "must be ≥ 0"));
+    if !(p.target_yaw_min >= 0.0 && p.target_yaw_min <= p.target_yaw_max) {
+        return Err(invalid(
+            "task params.target_yaw",
+            "need 0 ≤ target_yaw_min ≤ target_yaw_max",
+        ));
     }
     if !(p.settling_delay_min >= 0.0 && p.settling_delay_min <= p.settling_delay_max) {
         return Err(invalid(
