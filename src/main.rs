@@ -6,6 +6,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use cojump::cli::{self, CliError};
 
+/// Counts live heap bytes for `cojump bench --train`'s memory per env (one relaxed atomic
+/// add per allocation; see `cojump::cli::bench::alloc`).
+#[global_allocator]
+static ALLOC: cli::bench::alloc::CountingAlloc = cli::bench::alloc::CountingAlloc;
+
 #[derive(Parser)]
 #[command(
     name = "cojump",
@@ -331,23 +336,46 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Time the standard scenes (µs per 5 ms substep).
+    /// Time the standard scenes (µs per 5 ms substep; several backends interleaved), or with
+    /// --train the whole MAPPO loop (samples/s; physics / task / inference / update).
     Bench {
-        /// Physics backend.
+        /// Physics backend, or a comma-separated list timed interleaved (with --train: the
+        /// loop's one backend).
         #[arg(long, default_value = "native")]
         backend: String,
         /// Contact solver: fast or clarabel.
         #[arg(long, default_value = "fast")]
         solver: String,
-        /// Substeps per repetition.
+        /// Substeps per repetition (with --train: of the bare-physics timing).
         #[arg(long, default_value_t = 2000)]
         substeps: usize,
         /// Timed repetitions (the median is reported).
-        #[arg(long, default_value_t = 5)]
+        #[arg(long, visible_alias = "reps", default_value_t = 5)]
         repetitions: usize,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
+        /// Time the whole MAPPO training loop (writes no file).
+        #[arg(long)]
+        train: bool,
+        /// --train: task config or preset.
+        #[arg(long, default_value = cojump::config::DEFAULT_PRESET)]
+        config: String,
+        /// --train: network preset, paper, cpu or custom (default: the config's).
+        #[arg(long)]
+        network: Option<String>,
+        /// --train: parallel envs (default: the config's train.envs).
+        #[arg(long)]
+        envs: Option<usize>,
+        /// --train: threads, one count or a comma-separated list (one loop each).
+        #[arg(long, default_value = "1")]
+        threads: String,
+        /// --train: timed iterations per loop (after one warm-up iteration).
+        #[arg(long, default_value_t = 3)]
+        iterations: u64,
+        /// --train: seed of the envs and the trainer.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
     },
 }
 
@@ -597,11 +625,43 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             substeps,
             repetitions,
             json,
+            train,
+            config,
+            network,
+            envs,
+            threads,
+            iterations,
+            seed,
         } => {
             if substeps == 0 || repetitions == 0 {
                 return Err(CliError("--substeps and --repetitions must be ≥ 1".into()));
             }
-            let doc = cli::bench::run(&backend, &solver, substeps, repetitions, json)?;
+            if !train {
+                if network.is_some() || envs.is_some() {
+                    return Err(CliError(
+                        "--network and --envs apply to bench --train only".into(),
+                    ));
+                }
+                let doc = cli::bench::run(&backend, &solver, substeps, repetitions, json)?;
+                return Ok(json.then_some(doc));
+            }
+            if solver != "fast" {
+                return Err(CliError(
+                    "--solver: bench --train runs the backend's default solver".into(),
+                ));
+            }
+            let args = cli::bench::training::TrainBenchArgs {
+                config,
+                backend,
+                network: network.as_deref().map(str::parse).transpose()?,
+                envs,
+                threads: cli::bench::training::parse_threads(&threads)?,
+                iterations,
+                substeps,
+                reps: repetitions,
+                seed,
+            };
+            let doc = cli::bench::training::run(&args, json)?;
             Ok(json.then_some(doc))
         }
     }
@@ -621,6 +681,7 @@ fn load_config(spec: &str) -> Result<cojump::config::TaskConfig, CliError> {
 }
 
 fn main() -> ExitCode {
+    cli::bench::alloc::mark_installed();
     let args = Cli::parse();
     // Every URDF path a command loads gets these (the embedded robots load cleanly anyway).
     cojump::robots::set_urdf_options(cojump::core::urdf::UrdfOptions {

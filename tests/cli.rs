@@ -318,7 +318,7 @@ fn bench_reports_every_standard_scene() {
     assert_eq!(code, 0, "{err}");
     let doc: Value = serde_json::from_str(&out).unwrap();
     let scenes = doc["scenes"].as_array().unwrap();
-    assert_eq!(scenes.len(), 3);
+    assert_eq!(scenes.len(), 4);
     for s in scenes {
         assert!(s["us_per_substep"].as_f64().unwrap() > 0.0);
         assert!(s["contacts_max"].as_u64().unwrap() >= 4, "{s}");
