@@ -300,7 +300,7 @@ impl<'a> SceneRunner<'a> {
                 self.reset()?;
             }
             if let Some(d) = &self.s.random {
-                if self.since_reset % d.period == 0 {
+                if self.since_reset.is_multiple_of(d.period) {
                     for (pd, st) in self.pds.iter_mut().zip(&self.stances) {
                         for (t, &s0) in pd.target.iter_mut().zip(st) {
                             *t = s0 + self.rng.uniform(-d.amplitude, d.amplitude);
@@ -365,7 +365,7 @@ pub fn time_scene(
 /// The order in which repetition `rep` (0-based) times `n` backends: the listed order on
 /// even `rep`, reversed on odd ones.
 pub fn interleaved_order(rep: usize, n: usize) -> Vec<usize> {
-    if rep % 2 == 0 {
+    if rep.is_multiple_of(2) {
         (0..n).collect()
     } else {
         (0..n).rev().collect()
