@@ -1,7 +1,5 @@
 //! The `cojump` binary: output shape, agreement with the library, one-line errors.
 
-use std::process::Command;
-
 use cojump::core::aba::aba;
 use cojump::core::{Data, Model};
 use serde_json::Value;
@@ -11,16 +9,7 @@ fn root() -> String {
 }
 
 fn cojump(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_cojump"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    cojump_testkit::cli::run(env!("CARGO_BIN_EXE_cojump"), root(), args)
 }
 
 fn tmp(name: &str, contents: &str) -> String {
@@ -282,32 +271,31 @@ fn bad_scenes_fail_with_one_line() {
         .join("cojump-never-written.json")
         .display()
         .to_string();
-    let unknown = tmp(
-        "unknown.toml",
-        "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nwheels = 4\n",
-    );
-    assert_one_line_error(
-        &["sim", "--scene", &unknown, "--out", &out],
-        "unknown field `wheels`",
-    );
-    let missing = tmp(
-        "missing.toml",
-        "[[robot]]\nname = \"a\"\nurdf = \"nope.urdf\"\n",
-    );
-    assert_one_line_error(&["sim", "--scene", &missing, "--out", &out], "nope.urdf");
-    let stand = tmp(
-        "stand.toml",
-        "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nstand_on = \"b\"\n",
-    );
-    assert_one_line_error(
-        &["sim", "--scene", &stand, "--out", &out],
-        "stand_on: no earlier robot \"b\"",
-    );
-    let dt = tmp(
-        "dt.toml",
-        "dt = -1.0\n[[robot]]\nname = \"a\"\nurdf = \"go1\"\n",
-    );
-    assert_one_line_error(&["sim", "--scene", &dt, "--out", &out], "dt: must be in");
+    for (name, scene, needle) in [
+        (
+            "unknown.toml",
+            "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nwheels = 4\n",
+            "unknown field `wheels`",
+        ),
+        (
+            "missing.toml",
+            "[[robot]]\nname = \"a\"\nurdf = \"nope.urdf\"\n",
+            "nope.urdf",
+        ),
+        (
+            "stand.toml",
+            "[[robot]]\nname = \"a\"\nurdf = \"go1\"\nstand_on = \"b\"\n",
+            "stand_on: no earlier robot \"b\"",
+        ),
+        (
+            "dt.toml",
+            "dt = -1.0\n[[robot]]\nname = \"a\"\nurdf = \"go1\"\n",
+            "dt: must be in",
+        ),
+    ] {
+        let scene = tmp(name, scene);
+        assert_one_line_error(&["sim", "--scene", &scene, "--out", &out], needle);
+    }
     assert!(!std::path::Path::new(&out).exists());
     assert_one_line_error(&["bench", "--backend", "warp"], "--backend warp");
 }

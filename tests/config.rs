@@ -13,9 +13,7 @@ fn root() -> PathBuf {
 }
 
 fn tmp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cojump-config-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cojump_testkit::cli::scratch("config", name)
 }
 
 #[test]

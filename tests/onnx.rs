@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use cojump::core::policy::{MlpPolicy, Policy as _};
+use cojump_testkit::cli;
+use cojump_testkit::rng::Rng;
 use common::cojump;
 use serde_json::{json, Value};
 
@@ -39,43 +41,13 @@ fn root() -> PathBuf {
 
 /// The interpreter with onnx and onnxruntime, or `None` (printed) where it may be skipped.
 fn python() -> Option<PathBuf> {
-    let p = std::env::var_os("COJUMP_ONNX_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root().join(".venv-py/bin/python"));
-    let ok = p.exists()
-        && Command::new(&p)
-            .args(["-c", "import onnx, onnxruntime"])
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-    if ok {
-        Some(p)
-    } else if std::env::var_os("COJUMP_REQUIRE_ONNX").is_some() {
-        panic!(
-            "onnxruntime required (COJUMP_REQUIRE_ONNX) but {} cannot import onnx and onnxruntime; run scripts/setup-python.sh",
-            p.display()
-        );
-    } else {
-        eprintln!(
-            "SKIPPED: no onnxruntime at {} (run scripts/setup-python.sh, or set COJUMP_ONNX_PYTHON)",
-            p.display()
-        );
-        None
-    }
-}
-
-/// xorshift64*, reproducible from the seed.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f32 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 40) as f32) / (1u32 << 24) as f32
-    }
-    fn sym(&mut self, s: f32) -> f32 {
-        s * (2.0 * self.uniform() - 1.0)
-    }
+    cli::python_with(
+        "COJUMP_ONNX_PYTHON",
+        root().join(".venv-py/bin/python"),
+        "onnx, onnxruntime",
+        "COJUMP_REQUIRE_ONNX",
+        "scripts/setup-python.sh",
+    )
 }
 
 /// An actor of `sizes` with torch-like initial weights and a non-trivial normaliser.
@@ -86,13 +58,15 @@ fn random_actor(sizes: &[usize], seed: u64) -> MlpPolicy {
         let bound = 1.0 / (sizes[l] as f32).sqrt();
         w.push(
             (0..sizes[l] * sizes[l + 1])
-                .map(|_| rng.sym(bound))
+                .map(|_| bound * rng.sym_f32())
                 .collect(),
         );
-        b.push((0..sizes[l + 1]).map(|_| rng.sym(bound)).collect());
+        b.push((0..sizes[l + 1]).map(|_| bound * rng.sym_f32()).collect());
     }
-    let mean = (0..sizes[0]).map(|_| rng.sym(2.0)).collect();
-    let denom = (0..sizes[0]).map(|_| 0.2 + 3.0 * rng.uniform()).collect();
+    let mean = (0..sizes[0]).map(|_| 2.0 * rng.sym_f32()).collect();
+    let denom = (0..sizes[0])
+        .map(|_| 0.2 + 3.0 * rng.uniform_f32())
+        .collect();
     MlpPolicy::new(sizes.to_vec(), w, b, mean, denom, 5.0).unwrap()
 }
 
@@ -104,7 +78,7 @@ fn observations(pol: &MlpPolicy, rows: usize, seed: u64) -> Vec<f32> {
         .flat_map(|_| {
             mean.iter()
                 .zip(denom)
-                .map(|(m, d)| m + d * rng.sym(8.0))
+                .map(|(m, d)| m + d * (8.0 * rng.sym_f32()))
                 .collect::<Vec<_>>()
         })
         .collect()
@@ -248,24 +222,22 @@ fn export_onnx_writes_one_model_per_actor() {
     assert_eq!(code, 0, "{err}");
 
     // Without --onnx: no ONNX files.
-    let (code, _, err) = cojump(&[
-        "export",
-        "--checkpoint",
-        run.to_str().unwrap(),
-        "--out",
-        exp.to_str().unwrap(),
-    ]);
+    let export = |extra: &[&str]| {
+        let mut args = vec![
+            "export",
+            "--checkpoint",
+            run.to_str().unwrap(),
+            "--out",
+            exp.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        cojump(&args)
+    };
+    let (code, _, err) = export(&[]);
     assert_eq!(code, 0, "{err}");
     assert!(!exp.join("launcher.onnx").exists());
 
-    let (code, out, err) = cojump(&[
-        "export",
-        "--checkpoint",
-        run.to_str().unwrap(),
-        "--out",
-        exp.to_str().unwrap(),
-        "--onnx",
-    ]);
+    let (code, out, err) = export(&["--onnx"]);
     assert_eq!(code, 0, "{err}");
     let files: Value = serde_json::from_str(&out).unwrap();
     let files: Vec<&str> = files["files"]

@@ -17,6 +17,8 @@ use cojump::core::kinematics::{forward_kinematics_velocity, update_frames};
 use cojump::core::model::{FrameKind, JointKind};
 use cojump::core::rnea::{nonlinear_effects, rnea};
 use cojump::core::{Data, Model};
+use cojump_testkit::cli;
+use cojump_testkit::rng::Rng;
 use serde_json::{json, Value};
 
 const STATES: usize = 100;
@@ -27,40 +29,13 @@ fn root() -> PathBuf {
 }
 
 fn python() -> Option<PathBuf> {
-    let p = std::env::var_os("COJUMP_REF_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root().join(".venv-ref/bin/python"));
-    let ok = p.exists()
-        && Command::new(&p)
-            .args(["-c", "import pinocchio"])
-            .output()
-            .map(|o| o.status.success())
-            .unwrap_or(false);
-    if ok {
-        Some(p)
-    } else if std::env::var_os("COJUMP_REQUIRE_REFERENCE").is_some() {
-        panic!("Pinocchio reference required but {} cannot import pinocchio; run scripts/setup-reference.sh", p.display());
-    } else {
-        eprintln!(
-            "SKIPPED: no Pinocchio at {} (run scripts/setup-reference.sh)",
-            p.display()
-        );
-        None
-    }
-}
-
-/// xorshift64*, so the states are reproducible from the seed in a failure message.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn sym(&mut self, s: f64) -> f64 {
-        s * (2.0 * self.uniform() - 1.0)
-    }
+    cli::python_with(
+        "COJUMP_REF_PYTHON",
+        root().join(".venv-ref/bin/python"),
+        "pinocchio",
+        "COJUMP_REQUIRE_REFERENCE",
+        "scripts/setup-reference.sh",
+    )
 }
 
 struct State {
@@ -73,14 +48,7 @@ struct State {
 fn random_state(model: &Model, rng: &mut Rng) -> State {
     let mut q = model.neutral();
     if model.is_floating() {
-        for k in 0..3 {
-            q[k] = rng.sym(1.0);
-        }
-        let quat: Vec<f64> = (0..4).map(|_| rng.sym(1.0)).collect();
-        let n = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
-        for k in 0..4 {
-            q[3 + k] = quat[k] / n;
-        }
+        rng.base_pose(&mut q);
     }
     for j in model.joints.iter().skip(model.first_joint_index()) {
         let (lo, hi) = match j.kind {
@@ -93,9 +61,9 @@ fn random_state(model: &Model, rng: &mut Rng) -> State {
         };
         q[j.idx_q] = lo + (hi - lo) * rng.uniform();
     }
-    let v = (0..model.nv).map(|_| rng.sym(3.0)).collect();
-    let a = (0..model.nv).map(|_| rng.sym(10.0)).collect();
-    let tau = (0..model.nv).map(|_| rng.sym(20.0)).collect();
+    let v = (0..model.nv).map(|_| 3.0 * rng.sym()).collect();
+    let a = (0..model.nv).map(|_| 10.0 * rng.sym()).collect();
+    let tau = (0..model.nv).map(|_| 20.0 * rng.sym()).collect();
     State { q, v, a, tau }
 }
 

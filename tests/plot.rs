@@ -14,10 +14,7 @@ total_samples,agent0_mean_reward,agent0_mean_episode_return,agent0_kl,agent0_std
 agent1_mean_reward,agent1_mean_episode_return,agent1_kl,agent1_std";
 
 fn tmp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cojump-plot-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cojump_testkit::cli::scratch("plot", name)
 }
 
 fn synthetic_csv() -> String {

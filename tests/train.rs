@@ -183,13 +183,17 @@ fn bad_training_input_is_refused_in_one_line() {
     let d = dir("bad");
     let cfg = d.join("bad.toml");
     std::fs::write(&cfg, "[train.ppo]\nrollot = 8\n").unwrap();
-    let (code, _, err) = cojump(&[
-        "train",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        d.join("r").to_str().unwrap(),
-    ]);
+    let out = d.join("r");
+    let train = || {
+        cojump(&[
+            "train",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (code, _, err) = train();
     assert_eq!(code, 2);
     assert!(
         err.contains("train.ppo.rollot") && err.contains("unknown field"),
@@ -198,13 +202,7 @@ fn bad_training_input_is_refused_in_one_line() {
     assert_eq!(err.lines().count(), 1, "{err}");
 
     std::fs::write(&cfg, "[train]\nenvs = 0\n").unwrap();
-    let (code, _, err) = cojump(&[
-        "train",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        d.join("r").to_str().unwrap(),
-    ]);
+    let (code, _, err) = train();
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("train.envs"), "{err}");
 

@@ -12,24 +12,11 @@ use cojump_core::jacobian::frame_jacobian;
 use cojump_core::kinematics::{forward_kinematics, forward_kinematics_velocity};
 use cojump_core::rnea::rnea;
 use cojump_core::{Data, Model};
+use cojump_testkit::rng::Rng;
 use nalgebra::Matrix6xX;
 
 const STATES: usize = 256;
 const REPETITIONS: usize = 7;
-
-/// xorshift64*: deterministic states without a dependency.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn sym(&mut self) -> f64 {
-        2.0 * self.uniform() - 1.0
-    }
-}
 
 struct State {
     q: Vec<f64>,
@@ -41,14 +28,7 @@ fn states(model: &Model, rng: &mut Rng) -> Vec<State> {
     (0..STATES)
         .map(|_| {
             let mut q = model.neutral();
-            for k in 0..3 {
-                q[k] = rng.sym();
-            }
-            let quat: Vec<f64> = (0..4).map(|_| rng.sym()).collect();
-            let n = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
-            for k in 0..4 {
-                q[3 + k] = quat[k] / n;
-            }
+            rng.base_pose(&mut q);
             for j in model.joints.iter().skip(2) {
                 let (lo, hi) = (j.limits.lower.max(-3.0), j.limits.upper.min(3.0));
                 q[j.idx_q] = lo + (hi - lo) * rng.uniform();

@@ -78,6 +78,23 @@ fn collider() -> impl Strategy<Value = Collider> {
     ]
 }
 
+/// No contact where the brute-force `depth` is clearly below `−margin`; where it is clearly
+/// above, contacts whose deepest point has that depth.
+fn assert_deepest(pts: &[ContactPoint], depth: f64, margin: f64) -> Result<(), TestCaseError> {
+    if depth < -margin - 1e-6 {
+        prop_assert!(pts.is_empty());
+    } else if depth > -margin + 1e-6 {
+        prop_assert!(!pts.is_empty());
+        prop_assert!(
+            (deepest(pts).depth - depth).abs() < 1e-9,
+            "{:?} vs {}",
+            pts,
+            depth
+        );
+    }
+    Ok(())
+}
+
 /// Pairs `pts` and `expected` point by point (nearest position) and checks each pair with `f`.
 fn assert_same_set(
     pts: &[ContactPoint],
@@ -405,12 +422,7 @@ proptest! {
             &x_a.translation, &z_axis(&x_a), ha, &x_b.translation, &z_axis(&x_b), hb,
         );
         let depth = ra + rb - d;
-        if depth < -margin - 1e-6 {
-            prop_assert!(pts.is_empty());
-        } else if depth > -margin + 1e-6 {
-            prop_assert!(!pts.is_empty());
-            prop_assert!((deepest(&pts).depth - depth).abs() < 1e-9, "{:?} vs {}", pts, depth);
-        }
+        assert_deepest(&pts, depth, margin)?;
     }
 
     #[test]
@@ -457,12 +469,7 @@ proptest! {
             return Ok(());
         }
         let depth = r - d;
-        if depth < -margin - 1e-6 {
-            prop_assert!(pts.is_empty());
-        } else if depth > -margin + 1e-6 {
-            prop_assert!(!pts.is_empty());
-            prop_assert!((deepest(&pts).depth - depth).abs() < 1e-9, "{:?} vs {}", pts, depth);
-        }
+        assert_deepest(&pts, depth, margin)?;
     }
 
     #[test]

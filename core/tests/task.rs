@@ -78,16 +78,10 @@ fn observation_layout_at_a_hand_built_state() {
         size: [1.0, 0.8, 0.8],
     };
     let mut o = [0f32; OBS_DIM];
-    robot_observation(
-        &q,
-        &v,
-        &map,
-        &q_default,
-        &prev_action,
-        &cmd,
-        &target,
-        &mut o,
-    );
+    let observe = |q: &[f64], cmd: &Command, o: &mut [f32; OBS_DIM]| {
+        robot_observation(q, &v, &map, &q_default, &prev_action, cmd, &target, o)
+    };
+    observe(&q, &cmd, &mut o);
     let f = |o: &[f32; OBS_DIM], r: std::ops::Range<usize>| {
         o[r].iter().map(|&x| x as f64).collect::<Vec<_>>()
     };
@@ -115,16 +109,7 @@ fn observation_layout_at_a_hand_built_state() {
         yaw: FRAC_PI_2,
         height: 1.0,
     };
-    robot_observation(
-        &q,
-        &v,
-        &map,
-        &q_default,
-        &prev_action,
-        &cmd,
-        &target,
-        &mut o,
-    );
+    observe(&q, &cmd, &mut o);
     assert!(near(
         &f(&o, ObsLayout::PROJECTED_GRAVITY),
         &[0.0, 0.0, -1.0]

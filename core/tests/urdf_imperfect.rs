@@ -272,10 +272,7 @@ fn visuals_and_materials_are_ignored_even_where_urdf_rs_would_refuse_them() {
 }
 
 fn scratch(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("cojump-urdf-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    cojump_testkit::cli::scratch("urdf", name)
 }
 
 /// A binary STL of the 8 corners of the box [lo, hi] (as 12 triangles' worth of vertices).

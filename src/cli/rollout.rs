@@ -25,7 +25,7 @@ pub enum FixedPolicy {
     /// Uniform actions in `[−1, 1]`.
     Random,
     /// After the settling delay: a 0.5 s ramped crouch of both robots, a 0.2 s full
-    /// extension, then the default pose (the open-loop jump of the env tests).
+    /// extension, then the default pose ([`cojump_core::task::scripted`]).
     Scripted,
 }
 
@@ -83,21 +83,8 @@ pub fn stage_params(curricula: &CurriculaSettings, stage: Stage) -> Result<TaskP
     Ok(CurriculumSet::new(s)?.params())
 }
 
-/// The scripted action of one robot (`launcher`: Robot L, else Robot J) `k` policy steps after
-/// its settling delay ended.
-pub fn scripted_action(k: u64, launcher: bool) -> [f32; ACTION_DIM] {
-    let leg = |t: f32, c: f32| -> [f32; 12] { std::array::from_fn(|s| [0.0, t, c][s % 3]) };
-    let (crouch, extend) = if launcher {
-        (leg(0.8, -0.8), leg(-0.6, 0.8))
-    } else {
-        (leg(2.4, -2.4), leg(-4.0, 6.0))
-    };
-    match k {
-        0..25 => crouch.map(|x| x * (k + 1) as f32 / 25.0),
-        25..35 => extend,
-        _ => [0.0; 12],
-    }
-}
+// `cojump replay` drives the same jump through this path.
+pub use cojump_core::task::scripted::scripted_action;
 
 /// What a rollout measured.
 #[derive(Debug, Clone)]

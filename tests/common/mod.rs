@@ -1,28 +1,14 @@
 //! Helpers shared by the tests that drive the `cojump` binary.
 
-use std::path::PathBuf;
-use std::process::Command;
+pub use cojump_testkit::cli::scratch;
 
 /// Runs the `cojump` binary from the crate root: `(exit code, stdout, stderr)`.
 pub fn cojump(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_cojump"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
+    cojump_testkit::cli::run(
+        env!("CARGO_BIN_EXE_cojump"),
+        env!("CARGO_MANIFEST_DIR"),
+        args,
     )
-}
-
-/// A fresh, empty scratch folder `cojump-<test>-<pid>-<name>` under the temp dir.
-pub fn scratch(test: &str, name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cojump-{test}-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// A task config that trains in well under a second: 1 s episodes, 2 envs, 8-step rollouts,

@@ -3,29 +3,9 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
+use cojump_testkit::alloc::{allocations, Counting};
 use cojump_trainers::{Mode, PpoConfig, Trainer};
 use common::PointEnv;
-
-struct Counting;
-
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -43,9 +23,9 @@ fn allocs_per_iteration(rollout: usize, epochs: usize, minibatches: usize) -> us
     };
     let mut t = Trainer::new(config, &env).unwrap();
     t.iterate(&mut env).unwrap(); // warm
-    let before = ALLOCS.load(Ordering::Relaxed);
+    let before = allocations();
     t.iterate(&mut env).unwrap();
-    ALLOCS.load(Ordering::Relaxed) - before
+    allocations() - before
 }
 
 #[test]

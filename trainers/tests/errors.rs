@@ -87,40 +87,20 @@ fn refuses_bad_configs_and_envs() {
     let env = PointEnv::new(8, 2, 10, 1);
     let e = Trainer::new(small(Mode::Ppo), &env).unwrap_err();
     assert!(matches!(e, TrainError::Config { field: "mode", .. }), "{e}");
-    for cfg in [
-        PpoConfig {
-            gamma: 2.0,
-            ..small(Mode::Mappo)
-        },
-        PpoConfig {
-            learning_rate: f64::NAN,
-            ..small(Mode::Mappo)
-        },
-        PpoConfig {
-            rollout: 0,
-            ..small(Mode::Mappo)
-        },
-        PpoConfig {
-            minibatches: 1000,
-            ..small(Mode::Mappo)
-        },
-        PpoConfig {
-            actor_hidden: vec![0],
-            ..small(Mode::Mappo)
-        },
-        PpoConfig {
-            ratio_clip: -1.0,
-            ..small(Mode::Mappo)
-        },
-        PpoConfig {
-            log_std_min: 3.0,
-            ..small(Mode::Mappo)
-        },
-        PpoConfig {
-            threads: 0,
-            ..small(Mode::Mappo)
-        },
-    ] {
+    // One bad field each, on an otherwise valid config.
+    let bad: [fn(&mut PpoConfig); 8] = [
+        |c| c.gamma = 2.0,
+        |c| c.learning_rate = f64::NAN,
+        |c| c.rollout = 0,
+        |c| c.minibatches = 1000,
+        |c| c.actor_hidden = vec![0],
+        |c| c.ratio_clip = -1.0,
+        |c| c.log_std_min = 3.0,
+        |c| c.threads = 0,
+    ];
+    for spoil in bad {
+        let mut cfg = small(Mode::Mappo);
+        spoil(&mut cfg);
         let e = Trainer::new(cfg, &env).unwrap_err();
         assert!(matches!(e, TrainError::Config { .. }), "{e}");
         println!("{e}");

@@ -12,48 +12,22 @@ use cojump_core::spatial::Vec3;
 use cojump_core::{Data, LegMap, Model};
 use cojump_mujoco::{MjcfOptions, MujocoBackend, MujocoSettings};
 use cojump_native::NativeBackend;
+use cojump_testkit::rng::Rng;
+use cojump_testkit::robot;
+use cojump_testkit::robots::{stack, standing_robot};
 
 const DT: f64 = 0.005;
 const G: f64 = 9.81;
 const ROBOTS: [&str; 4] = ["go1", "go2", "aliengo", "js01"];
 
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("robot file");
-    m.set_armature_all(0.01).unwrap();
-    m
-}
-
-/// xorshift64*: reproducible numbers in [-1, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
-
 fn random_state(m: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut q = m.neutral();
-    for k in 0..3 {
-        q[k] = rng.next();
-    }
-    let quat: Vec<f64> = (0..4).map(|_| rng.next()).collect();
-    let n = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
-    for k in 0..4 {
-        q[3 + k] = quat[k] / n;
-    }
+    rng.base_pose(&mut q);
     for x in q.iter_mut().skip(7) {
-        *x = 2.0 * rng.next();
+        *x = 2.0 * rng.sym();
     }
-    let v: Vec<f64> = (0..m.nv).map(|_| 3.0 * rng.next()).collect();
-    let tau: Vec<f64> = (0..m.nv - 6).map(|_| 20.0 * rng.next()).collect();
+    let v: Vec<f64> = (0..m.nv).map(|_| 3.0 * rng.sym()).collect();
+    let tau: Vec<f64> = (0..m.nv - 6).map(|_| 20.0 * rng.sym()).collect();
     (q, v, tau)
 }
 
@@ -143,7 +117,7 @@ fn fly(
     wrench: cojump_core::Force,
     mut control: impl FnMut(f64, &[f64], &[f64], &mut [f64]),
 ) -> Deviation {
-    let mut scene = standing(robot(name), &default_stance(name)).unwrap();
+    let mut scene = standing_robot(name);
     scene.statics.clear();
     scene.robots[0].q[2] = 10.0;
     scene.robots[0].v.copy_from_slice(v0);
@@ -320,21 +294,14 @@ fn compare_rest(scene: &Scene, names: &[&str], seconds: f64) {
 
 #[test]
 fn go1_rests_at_the_same_height_on_both_backends() {
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     compare_rest(&scene, &["go1"], 4.0);
 }
 
 #[test]
 fn cojump_stacks_rest_at_the_same_heights_on_both_backends() {
     for (l, j) in [("aliengo", "go1"), ("js01", "go2")] {
-        let scene = cojump_stack(
-            robot(l),
-            &default_stance(l),
-            robot(j),
-            &default_stance(j),
-            0.0,
-        )
-        .unwrap();
+        let scene = stack(l, j, 0.0);
         assert_eq!((LAUNCHER, JUMPER), (0, 1));
         compare_rest(&scene, &[l, j], 6.0);
     }
@@ -342,7 +309,7 @@ fn cojump_stacks_rest_at_the_same_heights_on_both_backends() {
 
 #[test]
 fn gravity_set_at_run_time_is_used() {
-    let mut scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let mut scene = standing_robot("go1");
     scene.statics.clear();
     let mut mj = MujocoBackend::new(&scene).unwrap();
     mj.set_gravity(Vec3::new(0.0, 0.0, -1.62));

@@ -7,18 +7,10 @@ use cojump_core::scenes::{cojump_stack, default_stance, standing};
 use cojump_core::spatial::{Inertia, Se3, Vec3};
 use cojump_core::Model;
 use cojump_mujoco::mjcf::{self, GeomRef, MjcfOptions};
+use cojump_testkit::robot;
+use cojump_testkit::robots::{stack, standing_robot};
 use quick_xml::events::Event;
 use quick_xml::Reader;
-
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("robot file");
-    m.set_armature_all(0.01).unwrap();
-    m
-}
 
 /// One element of the document: name, attributes.
 struct Element {
@@ -82,14 +74,7 @@ fn parse(xml: &str) -> Vec<Element> {
 }
 
 fn stack(l: &str, j: &str) -> Scene {
-    cojump_stack(
-        robot(l),
-        &default_stance(l),
-        robot(j),
-        &default_stance(j),
-        0.0,
-    )
-    .unwrap()
+    stack(l, j, 0.0)
 }
 
 #[test]
@@ -194,7 +179,7 @@ fn every_robot_writes_a_well_formed_model_with_its_bodies_masses_and_joints() {
 
 #[test]
 fn free_joint_body_starts_at_the_scene_pose() {
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     let doc = mjcf::generate(&scene, &MjcfOptions::default()).unwrap();
     let els = parse(&doc.xml);
     let root = els
@@ -422,7 +407,7 @@ fn all_shapes_and_joint_kinds_are_written() {
 
 #[test]
 fn disabling_constraints_writes_the_flag() {
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     let opts = MjcfOptions {
         disable_constraints: true,
         ..Default::default()
@@ -449,13 +434,13 @@ fn scenes_mujoco_cannot_express_are_refused_with_the_reason() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("robot pair"), "{e}");
-    let mut scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let mut scene = standing_robot("go1");
     scene.robots[0].q[0] = f64::NAN;
     let e = mjcf::generate(&scene, &MjcfOptions::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("\"go1\"") && e.contains("finite"), "{e}");
-    let mut scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let mut scene = standing_robot("go1");
     scene.statics[0].friction.static_mu = -1.0;
     let e = mjcf::generate(&scene, &MjcfOptions::default())
         .unwrap_err()

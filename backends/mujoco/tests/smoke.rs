@@ -8,63 +8,24 @@ use cojump_core::scenes::{cojump_stack, default_stance, standing};
 use cojump_core::spatial::{Inertia, Se3, Vec3};
 use cojump_core::{Force, Model};
 use cojump_mujoco::MujocoBackend;
+use cojump_testkit::bodies::{
+    box_on_ground, refuses_infinite_wrench, refuses_nan_q, refuses_nan_tau,
+};
+use cojump_testkit::robot;
+use cojump_testkit::robots::{stack, standing_robot};
 
 const DT: f64 = 0.005;
 const G: f64 = 9.81;
 
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("robot file");
-    m.set_armature_all(0.01).unwrap();
-    m
-}
-
-fn box_scene(z: f64) -> Scene {
-    let size = Vec3::new(0.2, 0.2, 0.2);
-    let mut b = ModelBuilder::new(
-        "box",
-        RootKind::FreeFlyer,
-        "box",
-        Inertia::new(2.0, Vec3::zeros(), box_inertia(2.0, size)),
-    );
-    b.add_geometry(
-        "box",
-        "box",
-        1,
-        Se3::IDENTITY,
-        Shape::Box {
-            half_extents: size * 0.5,
-        },
-    )
-    .unwrap();
-    let mut s = Scene::with_ground();
-    s.add_robot(
-        "box",
-        b.build().unwrap(),
-        vec![0.0, 0.0, z, 0.0, 0.0, 0.0, 1.0],
-    );
-    s
-}
-
 #[test]
 fn every_robot_and_stack_loads() {
     for name in ["go1", "go2", "aliengo", "js01"] {
-        let sim = MujocoBackend::new(&standing(robot(name), &default_stance(name)).unwrap())
-            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let sim =
+            MujocoBackend::new(&standing_robot(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(sim.q(0).len(), sim.model(0).nq);
     }
     for (l, j) in [("aliengo", "go1"), ("js01", "go2")] {
-        let scene = cojump_stack(
-            robot(l),
-            &default_stance(l),
-            robot(j),
-            &default_stance(j),
-            0.0,
-        )
-        .unwrap();
+        let scene = stack(l, j, 0.0);
         let sim = MujocoBackend::new(&scene).unwrap_or_else(|e| panic!("{l}/{j}: {e}"));
         assert_eq!(sim.num_robots(), 2);
         assert_eq!(
@@ -77,7 +38,7 @@ fn every_robot_and_stack_loads() {
 
 #[test]
 fn box_rests_with_its_weight_upward_on_it() {
-    let mut sim = MujocoBackend::new(&box_scene(0.1)).unwrap();
+    let mut sim = MujocoBackend::new(&box_on_ground(0.1)).unwrap();
     for _ in 0..400 {
         sim.step(DT).unwrap();
     }
@@ -97,7 +58,7 @@ fn box_rests_with_its_weight_upward_on_it() {
 fn base_wrench_and_torques_act_in_the_project_convention() {
     // No gravity, no ground: a pure force along world x accelerates the box at F / m, a
     // torque about z spins it at τ / I, whatever the base orientation.
-    let mut scene = box_scene(1.0);
+    let mut scene = box_on_ground(1.0);
     scene.statics.clear();
     scene.gravity = Vec3::zeros();
     let rot = cojump_core::spatial::exp3(&Vec3::new(0.0, 0.0, 0.7));
@@ -123,31 +84,15 @@ fn base_wrench_and_torques_act_in_the_project_convention() {
 
 #[test]
 fn bad_input_is_refused_and_leaves_the_state() {
-    let mut sim = MujocoBackend::new(&box_scene(0.1)).unwrap();
-    sim.step(DT).unwrap();
-    let (q, v) = (sim.q(0).to_vec(), sim.v(0).to_vec());
-    let mut bad = q.clone();
-    bad[1] = f64::NAN;
-    let e = sim.set_state(0, &bad, &v).unwrap_err().to_string();
-    assert!(e.contains("\"box\"") && e.contains("q[1]"), "{e}");
-    let e = sim
-        .set_base_wrench(
-            0,
-            &Force::new(Vec3::new(0.0, f64::INFINITY, 0.0), Vec3::zeros()),
-        )
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("base wrench"), "{e}");
+    let mut sim = MujocoBackend::new(&box_on_ground(0.1)).unwrap();
+    let (q, v) = refuses_nan_q(&mut sim, "box", DT);
+    refuses_infinite_wrench(&mut sim);
     assert!(sim.step(-1.0).is_err() && sim.step(f64::NAN).is_err());
     assert!(sim.set_state(3, &q, &v).is_err());
     assert_eq!(sim.q(0), &q[..]);
     assert_eq!(sim.v(0), &v[..]);
-    let mut go1 =
-        MujocoBackend::new(&standing(robot("go1"), &default_stance("go1")).unwrap()).unwrap();
-    let mut tau = vec![0.0; 12];
-    tau[4] = f64::NAN;
-    let e = go1.set_joint_torques(0, &tau).unwrap_err().to_string();
-    assert!(e.contains("\"go1\"") && e.contains("tau[4]"), "{e}");
+    let mut go1 = MujocoBackend::new(&standing_robot("go1")).unwrap();
+    refuses_nan_tau(&mut go1, "go1");
     assert!(go1.set_joint_torques(0, &[0.0; 3]).is_err());
     let p = cojump_core::backend::DynamicsParams {
         added_base_mass: -1e3,
@@ -191,7 +136,7 @@ fn a_scene_mujoco_rejects_is_a_scene_error() {
 
 #[test]
 fn dynamics_params_change_the_load_on_the_feet() {
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     let mut sim = MujocoBackend::new(&scene).unwrap();
     let p = cojump_core::backend::DynamicsParams {
         added_base_mass: 2.0,
@@ -219,8 +164,7 @@ fn dynamics_params_change_the_load_on_the_feet() {
 
 #[test]
 fn a_diverging_step_is_an_error_and_leaves_the_state() {
-    let mut sim =
-        MujocoBackend::new(&standing(robot("go1"), &default_stance("go1")).unwrap()).unwrap();
+    let mut sim = MujocoBackend::new(&standing_robot("go1")).unwrap();
     for _ in 0..10 {
         sim.step(DT).unwrap();
     }
@@ -242,7 +186,7 @@ fn a_diverging_step_is_an_error_and_leaves_the_state() {
 
 #[test]
 fn a_long_step_runs_substeps_and_averages_the_contact_forces() {
-    let mut sim = MujocoBackend::new(&box_scene(0.1)).unwrap();
+    let mut sim = MujocoBackend::new(&box_on_ground(0.1)).unwrap();
     for _ in 0..100 {
         sim.step(0.02).unwrap();
     }
@@ -259,7 +203,7 @@ fn a_long_step_runs_substeps_and_averages_the_contact_forces() {
 #[test]
 fn friction_set_at_run_time_gives_the_coulomb_stopping_distance() {
     for mu_box in [0.2, 0.6] {
-        let mut sim = MujocoBackend::new(&box_scene(0.1)).unwrap();
+        let mut sim = MujocoBackend::new(&box_on_ground(0.1)).unwrap();
         sim.set_dynamics_params(
             0,
             &cojump_core::backend::DynamicsParams {

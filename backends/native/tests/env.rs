@@ -6,54 +6,14 @@ use cojump_core::scenes::{JUMPER, LAUNCHER};
 use cojump_core::task::env::{CojumpEnv, EnvError, EnvSettings, StepOutput};
 use cojump_core::task::observation::{ObsLayout, StateLayout, OBS_DIM};
 use cojump_core::task::phase::Phase;
-use cojump_core::Model;
 use cojump_native::NativeBackend;
-
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("robot file");
-    m.set_armature_all(0.01).unwrap();
-    m
-}
+use cojump_testkit::task::{
+    assert_one_jump, assert_stack_still_standing, one_jump_settings, record_jump, scripted_jump,
+    stack_env, standing_start, upright_start,
+};
 
 fn make_env(settings: EnvSettings, seed: u64, env: u64) -> CojumpEnv<NativeBackend> {
-    CojumpEnv::new(
-        robot("aliengo"),
-        robot("go1"),
-        NativeBackend::new,
-        settings,
-        seed,
-        env,
-    )
-    .unwrap()
-}
-
-/// The scripted open-loop jump's actions at policy step `k`: let the stack settle 0.5 s, crouch
-/// 0.5 s (ramped, so that neither robot drops away from the other), then extend at full effort
-/// for 0.2 s — the jumper's thighs and calves straighten while the launcher pushes up — and
-/// return to the default pose for landing.
-fn scripted_jump(k: usize) -> ([f32; 12], [f32; 12]) {
-    let zero = [0.0f32; 12];
-    let leg = |hip: f32, thigh: f32, calf: f32| -> [f32; 12] {
-        std::array::from_fn(|s| [hip, thigh, calf][s % 3])
-    };
-    let crouch_j = leg(0.0, 2.4, -2.4);
-    let extend_j = leg(0.0, -4.0, 6.0);
-    let crouch_l = leg(0.0, 0.8, -0.8);
-    let extend_l = leg(0.0, -0.6, 0.8);
-    let ramp = |a: [f32; 12], t: f32| -> [f32; 12] { a.map(|x| x * t) };
-    match k {
-        0..25 => (zero, zero),
-        25..50 => {
-            let t = (k - 24) as f32 / 25.0;
-            (ramp(crouch_l, t), ramp(crouch_j, t))
-        }
-        50..60 => (extend_l, extend_j),
-        _ => (zero, zero),
-    }
+    stack_env(NativeBackend::new, settings, seed, env)
 }
 
 fn finite(x: &[f32]) -> bool {
@@ -106,12 +66,7 @@ fn zero_actions_for_two_seconds_keep_both_robots_standing() {
     let mut env = make_env(EnvSettings::default(), 3, 1);
     // Upright start (the initialization curriculum's first posture); the prone start has its
     // own test.
-    let params = TaskParams {
-        settling_delay_min: 0.0,
-        settling_delay_max: 0.0,
-        init_orientation: 0.0,
-        ..TaskParams::default()
-    };
+    let params = upright_start();
     env.reset(&params).unwrap();
     let zero = [0.0f32; 12];
     let ql0 = env.backend().q(LAUNCHER)[2];
@@ -138,17 +93,7 @@ fn zero_actions_for_two_seconds_keep_both_robots_standing() {
         "jumper base {} above launcher's",
         qj[2] - ql[2]
     );
-    assert!(
-        (ql[2] - ql0).abs() < 0.08,
-        "launcher sagged {} m",
-        ql0 - ql[2]
-    );
-    for obs in [&o.obs_l, &o.obs_j] {
-        let g = &obs[ObsLayout::PROJECTED_GRAVITY];
-        assert!(g[2] < -0.98, "tilted: {g:?}");
-    }
-    let feet = b.contacts(JUMPER).feet;
-    assert!(feet.iter().all(|f| f.z > 5.0), "jumper feet loads {feet:?}");
+    assert_stack_still_standing(&env, &o, ql0);
 }
 
 /// The reset observation and 100 steps' observations, states and rewards, as bits.
@@ -200,58 +145,21 @@ fn same_seed_is_bit_identical_and_env_index_changes_it() {
 #[test]
 fn scripted_crouch_and_extend_jump_goes_through_the_phases() {
     // Terminations off (an open-loop jump tumbles): the test is about the phases.
-    let settings = EnvSettings {
-        randomization: cojump_core::randomization::RandomizationSettings::disabled(),
-        success: cojump_core::task::success::SuccessSettings {
-            base_force_limit: 1e9,
-            fallen_height: -10.0,
-            // One jump per episode and the old 10 s: the phases of the one scripted jump.
-            rearm_on_board: false,
-            episode_length: 10.0,
-            ..Default::default()
-        },
-        ..EnvSettings::default()
-    };
-    let mut env = make_env(settings, 1, 0);
-    let params = TaskParams {
-        settling_delay_min: 0.0,
-        settling_delay_max: 0.0,
-        init_height: 0.0,
-        init_orientation: 0.0,
-        ..TaskParams::default()
-    };
-    env.reset(&params).unwrap();
-    let mut phases = vec![Phase::Initial];
-    let mut takeoff_step = None;
-    let mut peak: f64 = 0.0;
-    for k in 0..250 {
-        let (al, aj) = scripted_jump(k);
-        let o = env.step(&al, &aj).unwrap();
+    let mut env = make_env(one_jump_settings(), 1, 0);
+    let rec = record_jump(&mut env, &standing_start(), 250, |_, _, o, _| {
         assert!(finite(&o.state) && o.reward_l.is_finite() && o.reward_j.is_finite());
-        use cojump_core::backend::PhysicsBackend;
-        peak = peak.max(env.backend().q(JUMPER)[2]);
-        let p = env.phase(JUMPER);
-        if *phases.last().unwrap() != p {
-            phases.push(p);
-            if p == Phase::Flight {
-                takeoff_step = Some(k);
-            }
-        }
         if o.terminated || o.truncated {
-            let m = o.metrics.expect("metrics on the last step");
+            let m = o.metrics.as_ref().expect("metrics on the last step");
             assert!(m.peak_jumper_height.is_finite());
-            break;
         }
-    }
+    });
     eprintln!(
-        "phases {phases:?}, takeoff at step {takeoff_step:?}, peak jumper height {peak:.3} m"
+        "phases {:?}, takeoff at step {:?}, peak jumper height {:.3} m",
+        rec.phases,
+        rec.last(Phase::Flight),
+        rec.peak
     );
-    assert_eq!(phases, [Phase::Initial, Phase::Flight, Phase::Landing]);
-    assert!(
-        takeoff_step.unwrap() >= 50,
-        "took off at step {takeoff_step:?}, before the extension"
-    );
-    assert!(peak > 1.0, "peak jumper height {peak} m");
+    assert_one_jump(&rec);
 }
 
 #[test]
@@ -304,13 +212,7 @@ fn prone_start_rests_on_the_board_and_stands_up_under_zero_actions() {
     use cojump_core::backend::PhysicsBackend;
     use cojump_core::scenes::prone_stance;
     let mut env = make_env(EnvSettings::default(), 5, 0);
-    let upright = TaskParams {
-        settling_delay_min: 0.0,
-        settling_delay_max: 0.0,
-        init_height: 0.0,
-        init_orientation: 0.0,
-        ..TaskParams::default()
-    };
+    let upright = standing_start();
     env.reset(&upright).unwrap();
     let z_upright = env.backend().q(JUMPER)[2];
     // A 1 s settling delay: the jumper stands up from the prone posture under zero actions
@@ -373,12 +275,7 @@ fn communication_delay_of_a_whole_policy_step_shows_the_previous_state() {
     settings.randomization.communication_delay = Range::new(0.0, 0.0);
     let mut a = make_env(settings, 11, 0);
     let mut b = make_env(delayed, 11, 0);
-    let params = TaskParams {
-        settling_delay_min: 0.0,
-        settling_delay_max: 0.0,
-        init_orientation: 0.0,
-        ..TaskParams::default()
-    };
+    let params = upright_start();
     a.reset(&params).unwrap();
     b.reset(&params).unwrap();
     let mut prev: Option<StepOutput> = None;

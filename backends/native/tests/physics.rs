@@ -2,72 +2,21 @@
 //! drops, stacks, standing robots, the Co-jump stack, joint limits, the per-point contact
 //! forces, and bad input.
 
-use cojump_core::actuator::PdController;
-use cojump_core::backend::{Friction, PhysicsBackend, RobotPair, Scene};
+use cojump_core::backend::PhysicsBackend;
 use cojump_core::energy::{kinetic_energy, potential_energy};
-use cojump_core::model::{box_inertia, ModelBuilder, RootKind, Shape};
-use cojump_core::scenes::{cojump_stack, default_stance, hold_gains, standing, JUMPER, LAUNCHER};
-use cojump_core::spatial::{Inertia, Se3, Vec3};
-use cojump_core::{Data, Force, Model};
+use cojump_core::scenes::{cojump_stack, default_stance, JUMPER, LAUNCHER};
+use cojump_core::spatial::Vec3;
+use cojump_core::Data;
 use cojump_native::NativeBackend;
+use cojump_testkit::bodies::{
+    box_scene, box_tower, calf_limit_torques, pd_step, refuses_infinite_wrench, refuses_nan_q,
+    refuses_nan_tau, slide_distance, stance_pds, with_friction,
+};
+use cojump_testkit::robot;
+use cojump_testkit::robots::{stack, standing_robot};
 
 const DT: f64 = 0.005;
 const G: f64 = 9.81;
-
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("robot file");
-    m.set_armature_all(0.01).unwrap();
-    m
-}
-
-/// A free-floating box of `mass` kg and full size `size`.
-fn box_model(mass: f64, size: Vec3) -> Model {
-    let mut b = ModelBuilder::new(
-        "box",
-        RootKind::FreeFlyer,
-        "box",
-        Inertia::new(mass, Vec3::zeros(), box_inertia(mass, size)),
-    );
-    b.add_geometry(
-        "box",
-        "box",
-        1,
-        Se3::IDENTITY,
-        Shape::Box {
-            half_extents: size * 0.5,
-        },
-    )
-    .unwrap();
-    b.build().unwrap()
-}
-
-fn box_q(z: f64) -> Vec<f64> {
-    vec![0.0, 0.0, z, 0.0, 0.0, 0.0, 1.0]
-}
-
-fn with_friction(scene: &mut Scene, mu_static: f64, mu_dynamic: f64) {
-    let f = Friction {
-        static_mu: mu_static,
-        dynamic_mu: mu_dynamic,
-    };
-    for s in &mut scene.statics {
-        s.friction = f;
-    }
-    for r in &mut scene.robots {
-        r.params.friction = f;
-    }
-}
-
-fn box_scene(z: f64, mu: f64) -> Scene {
-    let mut s = Scene::with_ground();
-    s.add_robot("box", box_model(2.0, Vec3::new(0.2, 0.2, 0.2)), box_q(z));
-    with_friction(&mut s, mu, mu);
-    s
-}
 
 #[test]
 fn box_at_rest_carries_its_weight_and_does_not_drift() {
@@ -97,18 +46,7 @@ fn sliding_box_stops_after_v0_squared_over_2_mu_g() {
         for _ in 0..20 {
             sim.step(DT).unwrap();
         }
-        let mut q = sim.q(0).to_vec();
-        let x0 = q[0];
-        let mut v = vec![0.0; 6];
-        v[0] = v0;
-        q[2] = sim.q(0)[2];
-        sim.set_state(0, &q, &v).unwrap();
-        let mut t = 0.0;
-        while sim.v(0)[0].abs() > 1e-4 && t < 5.0 {
-            sim.step(DT).unwrap();
-            t += DT;
-        }
-        let d = sim.q(0)[0] - x0;
+        let d = slide_distance(&mut sim, v0, DT);
         let want = v0 * v0 / (2.0 * mu * G);
         assert!(
             (d - want).abs() < 0.03 * want,
@@ -201,25 +139,7 @@ fn dropped_box_never_gains_energy_and_rests_shallow() {
 
 #[test]
 fn three_stacked_boxes_stay_put() {
-    let mut scene = Scene::with_ground();
-    let size = Vec3::new(0.3, 0.3, 0.2);
-    for k in 0..3 {
-        scene.add_robot(
-            &format!("box{k}"),
-            box_model(3.0, size),
-            box_q(0.1 + 0.2 * k as f64),
-        );
-    }
-    scene.robot_pairs.push(RobotPair {
-        a: 1,
-        b: 0,
-        b_links: vec![],
-    });
-    scene.robot_pairs.push(RobotPair {
-        a: 2,
-        b: 1,
-        b_links: vec![],
-    });
+    let scene = box_tower();
     let mut sim = NativeBackend::new(&scene).unwrap();
     let q0: Vec<Vec<f64>> = (0..3).map(|r| sim.q(r).to_vec()).collect();
     for _ in 0..2000 {
@@ -247,36 +167,18 @@ fn hold(
     seconds: f64,
     mut each: impl FnMut(&NativeBackend, usize),
 ) {
-    let pds: Vec<PdController> = (0..sim.num_robots())
-        .map(|r| {
-            let m = sim.model(r);
-            let (kp, kd) = hold_gains(names[r]);
-            // Targets are the stance itself, not the (sagged) current pose.
-            let map = cojump_core::LegMap::new(m).unwrap();
-            let stance = default_stance(names[r]);
-            let mut target = vec![0.0; 12];
-            for s in 0..12 {
-                target[map.idx_v[s] - 6] = stance[s];
-            }
-            PdController::new(m, kp, kd, &target).unwrap()
-        })
-        .collect();
+    let pds = stance_pds(&*sim, names);
     let steps = (seconds / DT).round() as usize;
     let mut tau = vec![0.0; 12];
     for i in 0..steps {
-        for (r, pd) in pds.iter().enumerate() {
-            pd.torques(sim.q(r), sim.v(r), &mut tau);
-            sim.set_joint_torques(r, &tau).unwrap();
-        }
-        sim.step(DT).unwrap();
+        pd_step(sim, &pds, &mut tau, DT);
         each(sim, i);
     }
 }
 
 #[test]
 fn go1_holds_its_standing_height() {
-    let mut sim =
-        NativeBackend::new(&standing(robot("go1"), &default_stance("go1")).unwrap()).unwrap();
+    let mut sim = NativeBackend::new(&standing_robot("go1")).unwrap();
     let mut settled = None;
     hold(&mut sim, &["go1"], 11.0, |s, i| {
         let z = s.q(0)[2];
@@ -303,14 +205,7 @@ fn jumpers_stand_on_launcher_boards() {
         ("aliengo", "go2"),
         ("js01", "go1"),
     ] {
-        let scene = cojump_stack(
-            robot(l),
-            &default_stance(l),
-            robot(j),
-            &default_stance(j),
-            0.0,
-        )
-        .unwrap();
+        let scene = stack(l, j, 0.0);
         let mut sim = NativeBackend::new(&scene).unwrap();
         let offset0 = [
             sim.q(JUMPER)[0] - sim.q(LAUNCHER)[0],
@@ -361,14 +256,7 @@ fn jumpers_stand_on_launcher_boards() {
 
 #[test]
 fn jumper_dropped_onto_the_board_settles() {
-    let scene = cojump_stack(
-        robot("aliengo"),
-        &default_stance("aliengo"),
-        robot("go1"),
-        &default_stance("go1"),
-        0.2,
-    )
-    .unwrap();
+    let scene = stack("aliengo", "go1", 0.2);
     let mut sim = NativeBackend::new(&scene).unwrap();
     hold(&mut sim, &["aliengo", "go1"], 3.0, |s, i| {
         for r in 0..2 {
@@ -389,17 +277,12 @@ fn jumper_dropped_onto_the_board_settles() {
 #[test]
 fn joint_limits_hold_against_large_torques() {
     // Go1 floating without gravity; its calves are driven hard into their upper limit.
-    let mut scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let mut scene = standing_robot("go1");
     scene.gravity = Vec3::zeros();
     scene.robots[0].q[2] += 1.0;
     let mut sim = NativeBackend::new(&scene).unwrap();
     let m = sim.model(0).clone();
-    let mut tau = vec![0.0; 12];
-    for j in m.joints.iter().skip(2) {
-        if j.name.contains("calf") {
-            tau[j.idx_v - 6] = j.limits.effort;
-        }
-    }
+    let tau = calf_limit_torques(&m);
     sim.set_joint_torques(0, &tau).unwrap();
     for _ in 0..400 {
         sim.step(DT).unwrap();
@@ -424,28 +307,12 @@ fn joint_limits_hold_against_large_torques() {
 #[test]
 fn non_finite_inputs_are_refused_and_leave_the_state() {
     let mut sim = NativeBackend::new(&box_scene(0.1, 0.8)).unwrap();
-    sim.step(DT).unwrap();
-    let (q, v) = (sim.q(0).to_vec(), sim.v(0).to_vec());
-    let mut bad_q = q.clone();
-    bad_q[1] = f64::NAN;
-    let e = sim.set_state(0, &bad_q, &v).unwrap_err().to_string();
-    assert!(e.contains("\"box\"") && e.contains("q[1]"), "{e}");
-    let e = sim
-        .set_base_wrench(
-            0,
-            &Force::new(Vec3::new(0.0, f64::INFINITY, 0.0), Vec3::zeros()),
-        )
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("base wrench"), "{e}");
+    let (q, v) = refuses_nan_q(&mut sim, "box", DT);
+    refuses_infinite_wrench(&mut sim);
     assert_eq!(sim.q(0), &q[..]);
     assert_eq!(sim.v(0), &v[..]);
-    let mut go1 =
-        NativeBackend::new(&standing(robot("go1"), &default_stance("go1")).unwrap()).unwrap();
-    let mut tau = vec![0.0; 12];
-    tau[4] = f64::NAN;
-    let e = go1.set_joint_torques(0, &tau).unwrap_err().to_string();
-    assert!(e.contains("\"go1\"") && e.contains("tau[4]"), "{e}");
+    let mut go1 = NativeBackend::new(&standing_robot("go1")).unwrap();
+    refuses_nan_tau(&mut go1, "go1");
 }
 
 #[test]

@@ -12,17 +12,9 @@ use cojump_core::contact::solver::{
 use cojump_core::scenes::{cojump_stack, default_stance, hold_gains};
 use cojump_core::Model;
 use cojump_native::NativeBackend;
+use cojump_testkit::robot;
+use cojump_testkit::robots::stack;
 use nalgebra::DMatrix;
-
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
-    m.set_armature_all(0.01).unwrap();
-    m
-}
 
 struct Recorded {
     a: DMatrix<f64>,
@@ -33,14 +25,7 @@ struct Recorded {
 }
 
 fn record(launcher: &str, jumper: &str, drop: f64, steps: usize, every: usize) -> Vec<Recorded> {
-    let scene = cojump_stack(
-        robot(launcher),
-        &default_stance(launcher),
-        robot(jumper),
-        &default_stance(jumper),
-        drop,
-    )
-    .unwrap();
+    let scene = stack(launcher, jumper, drop);
     let mut sim = NativeBackend::new(&scene).unwrap();
     let names = [launcher, jumper];
     let pds: Vec<PdController> = (0..2)

@@ -11,42 +11,19 @@ use cojump_core::scenes::{cojump_stack, default_stance, hold_gains, standing};
 use cojump_core::{LegMap, Model};
 use cojump_native::NativeBackend;
 use cojump_rapier::{RapierBackend, RapierSettings};
+use cojump_testkit::bodies::{pd_step, stance_pds};
+use cojump_testkit::robot;
+use cojump_testkit::robots::{stack, standing_robot};
 
 const DT: f64 = 0.005;
 
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("robot file");
-    m.set_armature_all(0.01).expect("armature");
-    m
-}
-
 /// Median µs per step over `reps` runs of `steps` PD-held steps (after a 1 s settle).
 fn time_steps(sim: &mut dyn PhysicsBackend, names: &[&str], steps: usize, reps: usize) -> f64 {
-    let pds: Vec<PdController> = (0..sim.num_robots())
-        .map(|r| {
-            let m = sim.model(r);
-            let (kp, kd) = hold_gains(names[r]);
-            let map = LegMap::new(m).expect("leg map");
-            let stance = default_stance(names[r]);
-            let mut target = vec![0.0; 12];
-            for s in 0..12 {
-                target[map.idx_v[s] - 6] = stance[s];
-            }
-            PdController::new(m, kp, kd, &target).expect("pd")
-        })
-        .collect();
+    let pds = stance_pds(&*sim, names);
     let mut tau = vec![0.0; 12];
     let mut run = |sim: &mut dyn PhysicsBackend, n: usize| {
         for _ in 0..n {
-            for (r, pd) in pds.iter().enumerate() {
-                pd.torques(sim.q(r), sim.v(r), &mut tau);
-                sim.set_joint_torques(r, &tau).expect("torques");
-            }
-            sim.step(DT).expect("step");
+            pd_step(sim, &pds, &mut tau, DT);
         }
     };
     run(sim, 200);
@@ -63,34 +40,16 @@ fn time_steps(sim: &mut dyn PhysicsBackend, names: &[&str], steps: usize, reps: 
 
 fn main() {
     let scenes: Vec<(&str, Vec<&str>, Scene)> = vec![
-        (
-            "go1 standing",
-            vec!["go1"],
-            standing(robot("go1"), &default_stance("go1")).expect("scene"),
-        ),
+        ("go1 standing", vec!["go1"], standing_robot("go1")),
         (
             "aliengo + go1 stack",
             vec!["aliengo", "go1"],
-            cojump_stack(
-                robot("aliengo"),
-                &default_stance("aliengo"),
-                robot("go1"),
-                &default_stance("go1"),
-                0.0,
-            )
-            .expect("scene"),
+            stack("aliengo", "go1", 0.0),
         ),
         (
             "js01 + go2 stack",
             vec!["js01", "go2"],
-            cojump_stack(
-                robot("js01"),
-                &default_stance("js01"),
-                robot("go2"),
-                &default_stance("go2"),
-                0.0,
-            )
-            .expect("scene"),
+            stack("js01", "go2", 0.0),
         ),
     ];
     println!("| scene | rapier µs/step (4 substeps, default) | rapier µs/step (1 substep) | native µs/step | rapier contacts |");

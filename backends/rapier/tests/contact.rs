@@ -8,53 +8,15 @@
 //! independent of substeps and contact stiffness; rapier's `Simplified` model gets within
 //! 0.3 % but reports no per-point friction). The sliding laws are asserted within 8 %.
 
-use cojump_core::backend::{Friction, PhysicsBackend, RobotPair, Scene};
-use cojump_core::model::{box_inertia, ModelBuilder, RootKind, Shape};
-use cojump_core::spatial::{Inertia, Se3, Vec3};
-use cojump_core::Model;
+use cojump_core::backend::PhysicsBackend;
+use cojump_core::spatial::{Se3, Vec3};
 use cojump_rapier::RapierBackend;
+// `box_scene(z, mu)`: one 2 kg, 20 cm box on the ground, friction `mu` everywhere (rapier
+// uses one coefficient, the static one).
+use cojump_testkit::bodies::{box_scene, box_tower, slide_distance};
 
 const DT: f64 = 0.005;
 const G: f64 = 9.81;
-
-/// A free-floating box of `mass` kg and full size `size`.
-fn box_model(mass: f64, size: Vec3) -> Model {
-    let mut b = ModelBuilder::new(
-        "box",
-        RootKind::FreeFlyer,
-        "box",
-        Inertia::new(mass, Vec3::zeros(), box_inertia(mass, size)),
-    );
-    b.add_geometry(
-        "box",
-        "box",
-        1,
-        Se3::IDENTITY,
-        Shape::Box {
-            half_extents: size * 0.5,
-        },
-    )
-    .unwrap();
-    b.build().unwrap()
-}
-
-fn box_q(z: f64) -> Vec<f64> {
-    vec![0.0, 0.0, z, 0.0, 0.0, 0.0, 1.0]
-}
-
-/// One 2 kg, 20 cm box on the ground, friction `mu` everywhere (rapier uses one coefficient,
-/// the static one).
-fn box_scene(z: f64, mu: f64) -> Scene {
-    let mut s = Scene::with_ground();
-    s.add_robot("box", box_model(2.0, Vec3::new(0.2, 0.2, 0.2)), box_q(z));
-    let f = Friction {
-        static_mu: mu,
-        dynamic_mu: mu,
-    };
-    s.statics[0].friction = f;
-    s.robots[0].params.friction = f;
-    s
-}
 
 #[test]
 fn box_at_rest_carries_its_weight_on_four_points() {
@@ -92,18 +54,7 @@ fn sliding_box_stops_after_v0_squared_over_2_mu_g() {
         for _ in 0..40 {
             sim.step(DT).unwrap();
         }
-        let mut q = sim.q(0).to_vec();
-        let x0 = q[0];
-        q[2] = sim.q(0)[2];
-        let mut v = vec![0.0; 6];
-        v[0] = v0;
-        sim.set_state(0, &q, &v).unwrap();
-        let mut t = 0.0;
-        while sim.v(0)[0].abs() > 1e-4 && t < 5.0 {
-            sim.step(DT).unwrap();
-            t += DT;
-        }
-        let d = sim.q(0)[0] - x0;
+        let d = slide_distance(&mut sim, v0, DT);
         let want = v0 * v0 / (2.0 * mu * G);
         println!("μ {mu}, v0 {v0}: slid {d:.4} m, law {want:.4} m");
         assert!(
@@ -177,25 +128,7 @@ fn incline_sticks_below_the_friction_angle_and_slides_above() {
 
 #[test]
 fn three_stacked_boxes_stay_put_and_pass_the_load_down() {
-    let mut scene = Scene::with_ground();
-    let size = Vec3::new(0.3, 0.3, 0.2);
-    for k in 0..3 {
-        scene.add_robot(
-            &format!("box{k}"),
-            box_model(3.0, size),
-            box_q(0.1 + 0.2 * k as f64),
-        );
-    }
-    scene.robot_pairs.push(RobotPair {
-        a: 1,
-        b: 0,
-        b_links: vec![],
-    });
-    scene.robot_pairs.push(RobotPair {
-        a: 2,
-        b: 1,
-        b_links: vec![],
-    });
+    let scene = box_tower();
     let mut sim = RapierBackend::new(&scene).unwrap();
     let q0: Vec<Vec<f64>> = (0..3).map(|r| sim.q(r).to_vec()).collect();
     for _ in 0..1000 {

@@ -6,58 +6,29 @@
 use cojump_core::actuator::PdController;
 use cojump_core::backend::{DynamicsParams, PhysicsBackend, Scene};
 use cojump_core::energy::{center_of_mass, spatial_momentum};
-use cojump_core::scenes::{cojump_stack, default_stance, hold_gains, standing, JUMPER, LAUNCHER};
+use cojump_core::scenes::{default_stance, hold_gains, JUMPER, LAUNCHER};
 use cojump_core::spatial::Vec3;
-use cojump_core::{Data, Force, LegMap, Model};
+use cojump_core::{Data, Force, LegMap};
 use cojump_native::NativeBackend;
 use cojump_rapier::RapierBackend;
+use cojump_testkit::bodies::{calf_limit_torques, pd_step, refuses_nan_q, stance_pds};
+use cojump_testkit::robots::{stack, standing_robot};
 
 const DT: f64 = 0.005;
 const G: f64 = 9.81;
-
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("robot file");
-    m.set_armature_all(0.01).unwrap();
-    m
-}
-
-/// PD controllers holding each robot's stance (targets in model `v` order).
-fn stance_pds(sim: &dyn PhysicsBackend, names: &[&str]) -> Vec<PdController> {
-    (0..sim.num_robots())
-        .map(|r| {
-            let m = sim.model(r);
-            let (kp, kd) = hold_gains(names[r]);
-            let map = LegMap::new(m).unwrap();
-            let stance = default_stance(names[r]);
-            let mut target = vec![0.0; 12];
-            for s in 0..12 {
-                target[map.idx_v[s] - 6] = stance[s];
-            }
-            PdController::new(m, kp, kd, &target).unwrap()
-        })
-        .collect()
-}
 
 /// Steps `sim` for `seconds` with every robot PD-holding its stance.
 fn hold(sim: &mut dyn PhysicsBackend, pds: &[PdController], seconds: f64) {
     let steps = (seconds / DT).round() as usize;
     let mut tau = vec![0.0; 12];
     for _ in 0..steps {
-        for (r, pd) in pds.iter().enumerate() {
-            pd.torques(sim.q(r), sim.v(r), &mut tau);
-            sim.set_joint_torques(r, &tau).unwrap();
-        }
-        sim.step(DT).unwrap();
+        pd_step(sim, pds, &mut tau, DT);
     }
 }
 
 /// A Go1 in its stance in empty space (no ground), with the given velocity.
 fn go1_in_air(v: &[f64]) -> Scene {
-    let mut scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let mut scene = standing_robot("go1");
     scene.statics.clear();
     scene.robots[0].q[2] += 1.0;
     scene.robots[0].v.copy_from_slice(v);
@@ -218,7 +189,7 @@ fn rest_heights(
 
 #[test]
 fn go1_rests_at_the_native_height_on_its_feet() {
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     let mut rapier = RapierBackend::new(&scene).unwrap();
     let (hr, feet) = rest_heights(&mut rapier, &["go1"], 3.0, 0.5);
     let mut native = NativeBackend::new(&scene).unwrap();
@@ -242,14 +213,7 @@ fn go1_rests_at_the_native_height_on_its_feet() {
 #[test]
 fn cojump_stacks_rest_at_the_native_heights() {
     for (l, j) in [("aliengo", "go1"), ("js01", "go2")] {
-        let scene = cojump_stack(
-            robot(l),
-            &default_stance(l),
-            robot(j),
-            &default_stance(j),
-            0.0,
-        )
-        .unwrap();
+        let scene = stack(l, j, 0.0);
         let mut rapier = RapierBackend::new(&scene).unwrap();
         let (hr, feet) = rest_heights(&mut rapier, &[l, j], 4.0, 1.0);
         let mut native = NativeBackend::new(&scene).unwrap();
@@ -275,14 +239,7 @@ fn cojump_stacks_rest_at_the_native_heights() {
 
 #[test]
 fn jumper_dropped_onto_the_board_settles() {
-    let scene = cojump_stack(
-        robot("aliengo"),
-        &default_stance("aliengo"),
-        robot("go1"),
-        &default_stance("go1"),
-        0.2,
-    )
-    .unwrap();
+    let scene = stack("aliengo", "go1", 0.2);
     let mut sim = RapierBackend::new(&scene).unwrap();
     let pds = stance_pds(&sim, &["aliengo", "go1"]);
     let speed = |sim: &RapierBackend, r: usize| sim.v(r).iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -324,7 +281,7 @@ fn jumper_dropped_onto_the_board_settles() {
 fn added_base_mass_is_carried_by_the_feet() {
     // Per-episode dynamics parameters: 2 kg more on the base, its centre of mass moved 3 cm
     // forward; the feet then carry (m + 2 kg) g and the front feet take the larger share.
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     let mut sim = RapierBackend::new(&scene).unwrap();
     let m0 = sim.model(0).mass();
     let p = DynamicsParams {
@@ -401,14 +358,9 @@ fn base_wrench_and_gravity_act_as_prescribed() {
 
 #[test]
 fn bad_input_is_refused_with_typed_errors() {
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     let mut sim = RapierBackend::new(&scene).unwrap();
-    sim.step(DT).unwrap();
-    let (q, v) = (sim.q(0).to_vec(), sim.v(0).to_vec());
-    let mut bad = q.clone();
-    bad[1] = f64::NAN;
-    let e = sim.set_state(0, &bad, &v).unwrap_err().to_string();
-    assert!(e.contains("\"go1\"") && e.contains("q[1]"), "{e}");
+    let (q, v) = refuses_nan_q(&mut sim, "go1", DT);
     let mut tau = vec![0.0; 12];
     tau[4] = f64::INFINITY;
     let e = sim.set_joint_torques(0, &tau).unwrap_err().to_string();
@@ -459,12 +411,7 @@ fn joint_limits_hold_against_large_torques() {
     scene.gravity = Vec3::zeros();
     let mut sim = RapierBackend::new(&scene).unwrap();
     let m = sim.model(0).clone();
-    let mut tau = vec![0.0; 12];
-    for j in m.joints.iter().skip(2) {
-        if j.name.contains("calf") {
-            tau[j.idx_v - 6] = j.limits.effort;
-        }
-    }
+    let tau = calf_limit_torques(&m);
     sim.set_joint_torques(0, &tau).unwrap();
     let mut worst = 0.0f64;
     for _ in 0..400 {

@@ -10,6 +10,7 @@
 //! - [`scenes`]: the standard scenes (a robot standing, the Co-jump stack) and their placement;
 //! - [`curriculum`]: the paper's curricula behind the `Curriculum` trait;
 //! - [`randomization`]: the domain-randomisation table, sampled per episode;
+//! - [`scripted`]: the scripted open-loop crouch-and-extend jump, for runs without a policy;
 //! - [`metrics`]: the paper's evaluation metrics, accumulated per episode.
 
 pub mod curriculum;
@@ -20,5 +21,6 @@ pub mod phase;
 pub mod randomization;
 pub mod reward;
 pub mod scenes;
+pub mod scripted;
 pub mod success;
 pub mod tolerance;

@@ -6,13 +6,9 @@ use cojump_core::model::JointKind;
 use cojump_core::Model;
 use proptest::prelude::*;
 
-/// The project's robot files.
-pub const ROBOTS: [&str; 4] = ["go1", "go2", "aliengo", "js01"];
-
-/// Path of `robots/<name>.urdf`.
-pub fn robot_path(name: &str) -> String {
-    format!("{}/../robots/{name}.urdf", env!("CARGO_MANIFEST_DIR"))
-}
+// The robot files and the quadruped generator live in the test kit.
+#[allow(unused_imports)] // not every test binary generates URDFs
+pub use cojump_testkit::robots::{quadruped, robot_path, ROBOTS};
 
 /// Loads a robot with a small non-zero armature on every joint, so that every test also
 /// covers the armature terms.
@@ -128,30 +124,4 @@ pub fn rel_err(a: &[f64], b: &[f64], floor: f64) -> f64 {
         .fold(0.0, f64::max);
     let den = b.iter().map(|x| x.abs()).fold(floor, f64::max);
     num / den
-}
-
-/// A minimal quadruped generator: legs in any order and with any naming.
-pub fn quadruped(legs: &[(&str, f64, f64)], joint_name: impl Fn(&str, &str) -> String) -> String {
-    let mut s = String::from(
-        r#"<robot name="q"><link name="base"><inertial><mass value="5"/><inertia ixx="0.1" iyy="0.2" izz="0.2" ixy="0" ixz="0" iyz="0"/></inertial></link>"#,
-    );
-    for (leg, x, y) in legs {
-        let mut parent = "base".to_string();
-        for (k, part) in ["hip", "thigh", "calf"].iter().enumerate() {
-            let link = format!("{leg}_{part}_link");
-            let origin = if k == 0 {
-                format!("{x} {y} 0")
-            } else {
-                "0 0 -0.2".to_string()
-            };
-            let axis = if k == 0 { "1 0 0" } else { "0 1 0" };
-            s += &format!(
-                r#"<link name="{link}"><inertial><origin xyz="0 0 -0.1"/><mass value="0.5"/><inertia ixx="0.001" iyy="0.001" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
-                <joint name="{}" type="revolute"><parent link="{parent}"/><child link="{link}"/><origin xyz="{origin}"/><axis xyz="{axis}"/><limit lower="-2" upper="2" effort="30" velocity="20"/></joint>"#,
-                joint_name(leg, part)
-            );
-            parent = link;
-        }
-    }
-    s + "</robot>"
 }
