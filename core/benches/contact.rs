@@ -10,7 +10,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use cojump_core::contact::solver::{ContactProblem, ContactSolver, PgsSolver, SolveStatus};
+use cojump_core::contact::solver::{ContactSolver, PgsSolver, SolveStatus};
 use cojump_core::contact::RowKind;
 use cojump_testkit::contact::{random_problem, Owned, Rng};
 use nalgebra::{DMatrix, DVector};

@@ -1,5 +1,6 @@
 //! Helpers shared by the tests that drive the `cojump` binary.
 
+#[allow(unused_imports)] // not every test binary needs a scratch folder
 pub use cojump_testkit::cli::scratch;
 
 /// Runs the `cojump` binary from the crate root: `(exit code, stdout, stderr)`.

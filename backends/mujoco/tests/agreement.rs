@@ -7,7 +7,7 @@
 use cojump_core::aba::aba;
 use cojump_core::actuator::PdController;
 use cojump_core::backend::{PhysicsBackend, Scene};
-use cojump_core::scenes::{cojump_stack, default_stance, hold_gains, standing, JUMPER, LAUNCHER};
+use cojump_core::scenes::{default_stance, hold_gains, standing, JUMPER, LAUNCHER};
 use cojump_core::spatial::Vec3;
 use cojump_core::{Data, LegMap, Model};
 use cojump_mujoco::{MjcfOptions, MujocoBackend, MujocoSettings};

@@ -3,9 +3,8 @@
 
 use cojump_core::backend::{Friction, Scene};
 use cojump_core::model::{box_inertia, JointKind, ModelBuilder, RootKind, Shape};
-use cojump_core::scenes::{cojump_stack, default_stance, standing};
+use cojump_core::scenes::{default_stance, standing};
 use cojump_core::spatial::{Inertia, Se3, Vec3};
-use cojump_core::Model;
 use cojump_mujoco::mjcf::{self, GeomRef, MjcfOptions};
 use cojump_testkit::robot;
 use cojump_testkit::robots::{stack, standing_robot};
@@ -71,10 +70,6 @@ fn parse(xml: &str) -> Vec<Element> {
     }
     assert_eq!(depth, 0, "unbalanced document");
     out
-}
-
-fn stack(l: &str, j: &str) -> Scene {
-    stack(l, j, 0.0)
 }
 
 #[test]
@@ -193,7 +188,7 @@ fn free_joint_body_starts_at_the_scene_pose() {
 #[test]
 fn cojump_stack_pairs_follow_the_scene_filters() {
     for (l, j) in [("aliengo", "go1"), ("js01", "go2")] {
-        let scene = stack(l, j);
+        let scene = stack(l, j, 0.0);
         let doc = mjcf::generate(&scene, &MjcfOptions::default()).unwrap();
         let els = parse(&doc.xml);
         let (ml, mj) = (&scene.robots[0].model, &scene.robots[1].model);
@@ -248,7 +243,7 @@ fn cojump_stack_pairs_follow_the_scene_filters() {
 
 #[test]
 fn statics_and_friction_are_written() {
-    let mut scene = stack("aliengo", "go1");
+    let mut scene = stack("aliengo", "go1", 0.0);
     scene.add_box(
         "platform",
         Vec3::new(1.0, 1.0, 0.5),
@@ -419,7 +414,7 @@ fn disabling_constraints_writes_the_flag() {
 
 #[test]
 fn scenes_mujoco_cannot_express_are_refused_with_the_reason() {
-    let mut scene = stack("aliengo", "go1");
+    let mut scene = stack("aliengo", "go1", 0.0);
     scene.robot_pairs[0].b_links = vec!["no_such_link".into()];
     let e = mjcf::generate(&scene, &MjcfOptions::default())
         .unwrap_err()
@@ -428,7 +423,7 @@ fn scenes_mujoco_cannot_express_are_refused_with_the_reason() {
         e.contains("no collision shape") && e.contains("no_such_link"),
         "{e}"
     );
-    let mut scene = stack("aliengo", "go1");
+    let mut scene = stack("aliengo", "go1", 0.0);
     scene.robot_pairs[0].b = 1;
     let e = mjcf::generate(&scene, &MjcfOptions::default())
         .unwrap_err()

@@ -3,10 +3,9 @@
 #![cfg(feature = "ffi")]
 
 use cojump_core::backend::{PhysicsBackend, Scene};
-use cojump_core::model::{box_inertia, ModelBuilder, RootKind, Shape};
-use cojump_core::scenes::{cojump_stack, default_stance, standing};
+use cojump_core::model::{ModelBuilder, RootKind, Shape};
 use cojump_core::spatial::{Inertia, Se3, Vec3};
-use cojump_core::{Force, Model};
+use cojump_core::Force;
 use cojump_mujoco::MujocoBackend;
 use cojump_testkit::bodies::{
     box_on_ground, refuses_infinite_wrench, refuses_nan_q, refuses_nan_tau,

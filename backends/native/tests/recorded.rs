@@ -9,10 +9,8 @@ use cojump_core::contact::clarabel::ClarabelSolver;
 use cojump_core::contact::solver::{
     cone_violation, objective, ContactProblem, ContactSolver, PgsSolver,
 };
-use cojump_core::scenes::{cojump_stack, default_stance, hold_gains};
-use cojump_core::Model;
+use cojump_core::scenes::hold_gains;
 use cojump_native::NativeBackend;
-use cojump_testkit::robot;
 use cojump_testkit::robots::stack;
 use nalgebra::DMatrix;
 

@@ -5,14 +5,10 @@
 
 use std::time::Instant;
 
-use cojump_core::actuator::PdController;
 use cojump_core::backend::{PhysicsBackend, Scene};
-use cojump_core::scenes::{cojump_stack, default_stance, hold_gains, standing};
-use cojump_core::{LegMap, Model};
 use cojump_native::NativeBackend;
 use cojump_rapier::{RapierBackend, RapierSettings};
 use cojump_testkit::bodies::{pd_step, stance_pds};
-use cojump_testkit::robot;
 use cojump_testkit::robots::{stack, standing_robot};
 
 const DT: f64 = 0.005;
