@@ -3,22 +3,13 @@
 
 use cojump_core::backend::{Friction, Scene};
 use cojump_core::model::{box_inertia, JointKind, ModelBuilder, RootKind, Shape};
-use cojump_core::scenes::{cojump_stack, default_stance, standing};
+use cojump_core::scenes::{default_stance, standing};
 use cojump_core::spatial::{Inertia, Se3, Vec3};
-use cojump_core::Model;
 use cojump_mujoco::mjcf::{self, GeomRef, MjcfOptions};
+use cojump_testkit::robot;
+use cojump_testkit::robots::{stack, standing_robot};
 use quick_xml::events::Event;
 use quick_xml::Reader;
-
-fn robot(name: &str) -> Model {
-    let mut m = Model::from_urdf_file(format!(
-        "{}/../../robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .expect("robot file");
-    m.set_armature_all(0.01).unwrap();
-    m
-}
 
 /// One element of the document: name, attributes.
 struct Element {
@@ -79,17 +70,6 @@ fn parse(xml: &str) -> Vec<Element> {
     }
     assert_eq!(depth, 0, "unbalanced document");
     out
-}
-
-fn stack(l: &str, j: &str) -> Scene {
-    cojump_stack(
-        robot(l),
-        &default_stance(l),
-        robot(j),
-        &default_stance(j),
-        0.0,
-    )
-    .unwrap()
 }
 
 #[test]
@@ -194,7 +174,7 @@ fn every_robot_writes_a_well_formed_model_with_its_bodies_masses_and_joints() {
 
 #[test]
 fn free_joint_body_starts_at_the_scene_pose() {
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     let doc = mjcf::generate(&scene, &MjcfOptions::default()).unwrap();
     let els = parse(&doc.xml);
     let root = els
@@ -208,7 +188,7 @@ fn free_joint_body_starts_at_the_scene_pose() {
 #[test]
 fn cojump_stack_pairs_follow_the_scene_filters() {
     for (l, j) in [("aliengo", "go1"), ("js01", "go2")] {
-        let scene = stack(l, j);
+        let scene = stack(l, j, 0.0);
         let doc = mjcf::generate(&scene, &MjcfOptions::default()).unwrap();
         let els = parse(&doc.xml);
         let (ml, mj) = (&scene.robots[0].model, &scene.robots[1].model);
@@ -263,7 +243,7 @@ fn cojump_stack_pairs_follow_the_scene_filters() {
 
 #[test]
 fn statics_and_friction_are_written() {
-    let mut scene = stack("aliengo", "go1");
+    let mut scene = stack("aliengo", "go1", 0.0);
     scene.add_box(
         "platform",
         Vec3::new(1.0, 1.0, 0.5),
@@ -422,7 +402,7 @@ fn all_shapes_and_joint_kinds_are_written() {
 
 #[test]
 fn disabling_constraints_writes_the_flag() {
-    let scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let scene = standing_robot("go1");
     let opts = MjcfOptions {
         disable_constraints: true,
         ..Default::default()
@@ -434,7 +414,7 @@ fn disabling_constraints_writes_the_flag() {
 
 #[test]
 fn scenes_mujoco_cannot_express_are_refused_with_the_reason() {
-    let mut scene = stack("aliengo", "go1");
+    let mut scene = stack("aliengo", "go1", 0.0);
     scene.robot_pairs[0].b_links = vec!["no_such_link".into()];
     let e = mjcf::generate(&scene, &MjcfOptions::default())
         .unwrap_err()
@@ -443,19 +423,19 @@ fn scenes_mujoco_cannot_express_are_refused_with_the_reason() {
         e.contains("no collision shape") && e.contains("no_such_link"),
         "{e}"
     );
-    let mut scene = stack("aliengo", "go1");
+    let mut scene = stack("aliengo", "go1", 0.0);
     scene.robot_pairs[0].b = 1;
     let e = mjcf::generate(&scene, &MjcfOptions::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("robot pair"), "{e}");
-    let mut scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let mut scene = standing_robot("go1");
     scene.robots[0].q[0] = f64::NAN;
     let e = mjcf::generate(&scene, &MjcfOptions::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("\"go1\"") && e.contains("finite"), "{e}");
-    let mut scene = standing(robot("go1"), &default_stance("go1")).unwrap();
+    let mut scene = standing_robot("go1");
     scene.statics[0].friction.static_mu = -1.0;
     let e = mjcf::generate(&scene, &MjcfOptions::default())
         .unwrap_err()
