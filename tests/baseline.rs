@@ -274,33 +274,22 @@ fn baseline_train_then_eval_together() {
         doc["over_seeds"]["success_rate"]["mean"].as_f64().is_some(),
         "{doc}"
     );
+    // One episode of one seed of the runs `run` names.
+    let eval_one = |run: &[&str]| {
+        let mut args = vec!["eval"];
+        args.extend_from_slice(run);
+        args.extend_from_slice(&["--episodes", "1", "--seeds", "1"]);
+        cojump(&args)
+    };
     // Each run must drive the robot it trained.
-    let (code, _, err) = cojump(&[
-        "eval",
-        "--launcher",
-        js,
-        "--jumper",
-        ls,
-        "--episodes",
-        "1",
-        "--seeds",
-        "1",
-    ]);
+    let (code, _, err) = eval_one(&["--launcher", js, "--jumper", ls]);
     assert_eq!(code, 2);
     assert!(
         err.contains("trained the jumper, not the launcher"),
         "{err}"
     );
     // A solo run is not a Co-jump MAPPO run.
-    let (code, _, err) = cojump(&[
-        "eval",
-        "--checkpoint",
-        ls,
-        "--episodes",
-        "1",
-        "--seeds",
-        "1",
-    ]);
+    let (code, _, err) = eval_one(&["--checkpoint", ls]);
     assert_eq!(code, 2);
     assert!(err.contains("1 agents"), "{err}");
     let (code, _, err) = cojump(&["baseline", "--method", "ppo", "--robot", "jumper"]);

@@ -186,32 +186,26 @@ fn bad_inputs_fail_with_one_line() {
         "states[0].q: expected length 19, got 7",
     );
     let zeros = |n: usize| vec!["0"; n].join(",");
-    let nan = tmp(
-        "nan.json",
-        &format!(
-            r#"{{"states": [{{"q": [0,0,0,0,0,0,1,{}], "v": [{}], "tau": [1e999,{}]}}]}}"#,
-            zeros(12),
-            zeros(18),
-            zeros(17)
-        ),
-    );
-    assert_one_line_error(
-        &["dynamics", "--urdf", "robots/go1.urdf", "--states", &nan],
-        "malformed states file",
-    );
-    let quat = tmp(
-        "quat.json",
-        &format!(
-            r#"{{"states": [{{"q": [0,0,0,0,0,0,2,{}], "v": [{}], "tau": [{}]}}]}}"#,
-            zeros(12),
-            zeros(18),
-            zeros(18)
-        ),
-    );
-    assert_one_line_error(
-        &["dynamics", "--urdf", "robots/go1.urdf", "--states", &quat],
-        "states[0].q[3..7]: base quaternion",
-    );
+    // A base quaternion entry q[6] and a first torque: an overflowing torque is not JSON's
+    // number, a quaternion of norm 2 is not a rotation.
+    for (name, quat_w, tau0, needle) in [
+        ("nan.json", "1", "1e999", "malformed states file"),
+        ("quat.json", "2", "0", "states[0].q[3..7]: base quaternion"),
+    ] {
+        let states = tmp(
+            name,
+            &format!(
+                r#"{{"states": [{{"q": [0,0,0,0,0,0,{quat_w},{}], "v": [{}], "tau": [{tau0},{}]}}]}}"#,
+                zeros(12),
+                zeros(18),
+                zeros(17)
+            ),
+        );
+        assert_one_line_error(
+            &["dynamics", "--urdf", "robots/go1.urdf", "--states", &states],
+            needle,
+        );
+    }
     let unknown = tmp("unknown.json", r#"{"states": [], "extra": 1}"#);
     assert_one_line_error(
         &[
