@@ -47,7 +47,7 @@ pub mod policy;
 
 // Short public paths, kept from before the layers were folders (`cojump_core::aba`,
 // `cojump_core::curriculum`, ...), so users' imports do not change.
-pub use dynamics::{aba, configuration, crba, energy, jacobian, kinematics, rnea};
+pub use dynamics::{aba, all_terms, configuration, crba, energy, jacobian, kinematics, rnea};
 #[cfg(feature = "urdf")]
 pub use robot::urdf;
 pub use robot::{data, legs, model};

@@ -26,6 +26,12 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
     check_len("q", model.nq, q.len())?;
     data.check(model)?;
     local_positions(model, data, q);
+    crba_pass(model, data);
+    Ok(&data.mass_matrix)
+}
+
+/// CRBA's sweep on placements already in `data.x_parent_joint`.
+pub(crate) fn crba_pass(model: &Model, data: &mut Data) {
     let nj = model.njoints();
     let nv = model.nv;
     // In the order the sweep below reads them: the first read was stored longest ago.
@@ -90,7 +96,6 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
             }
         }
     }
-    Ok(&data.mass_matrix)
 }
 
 /// `F = I S` for a 1-dof joint: for `S = σ (0, e_k)` it is `σ (e_k × h, I_o e_k)`, a

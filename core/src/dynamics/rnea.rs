@@ -115,6 +115,19 @@ fn rnea_impl<'d>(
     } else {
         local_positions(model, data, q);
     }
+    rnea_pass(model, data, v, a, f_ext);
+    Ok(&data.tau)
+}
+
+/// RNEA's two sweeps on placements already in `data.x_parent_joint` (and `x_world_joint`
+/// with `f_ext`). Sizes are the caller's to check.
+pub(crate) fn rnea_pass(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    a: Option<&[f64]>,
+    f_ext: Option<&[Force]>,
+) {
     let nj = model.njoints();
     // Gravity enters as a fictitious upward acceleration of the world (RBDA §5.3).
     data.v[0] = Motion::ZERO;
@@ -223,5 +236,4 @@ fn rnea_impl<'d>(
             data.tau[r + 3] = f.angular[r];
         }
     }
-    Ok(&data.tau)
 }
