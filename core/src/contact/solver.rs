@@ -104,6 +104,21 @@ impl ContactProblem<'_> {
         self.b.len()
     }
 
+    /// The O(m) part of [`ContactProblem::validate`]: sizes, and finite `r` and `b` (a finite
+    /// `A` built as `W Wᵀ` has a finite diagonal, hence finite `r = softness · diag + ε`).
+    /// Returns m.
+    pub fn validate_sizes(&self) -> Result<usize, CoreError> {
+        let m = self.a.nrows();
+        check_len("contact problem A (columns)", m, self.a.ncols())?;
+        check_len("contact problem r", m, self.r.len())?;
+        check_len("contact problem b", m, self.b.len())?;
+        let rows: usize = self.rows.iter().map(RowKind::rows).sum();
+        check_len("contact problem rows (sum of RowKind::rows)", m, rows)?;
+        check_finite("contact problem r", self.r)?;
+        check_finite("contact problem b", self.b)?;
+        Ok(m)
+    }
+
     /// Checks sizes (A m × m, r, b and the rows' sum all m), finiteness, symmetry of A (to
     /// 1e-9 of its largest entry), μ ≥ 0 and r > 0. Returns m.
     pub fn validate(&self) -> Result<usize, CoreError> {
@@ -182,6 +197,18 @@ pub trait ContactSolver {
     /// Solves `p`. `lambda` (length m) holds the warm start on entry (zeros for none) and the
     /// solution on exit. Errors only for an invalid problem (see [`ContactProblem::validate`]).
     fn solve(&mut self, p: &ContactProblem, lambda: &mut [f64]) -> Result<SolveStats, CoreError>;
+
+    /// [`ContactSolver::solve`] for a problem whose builder guarantees what
+    /// [`ContactProblem::validate`] checks (a backend's own assembly: `A = W Wᵀ` is symmetric
+    /// by construction). Solvers whose validation matters for their cost skip its O(m²) part
+    /// outside debug builds; the default validates fully.
+    fn solve_trusted(
+        &mut self,
+        p: &ContactProblem,
+        lambda: &mut [f64],
+    ) -> Result<SolveStats, CoreError> {
+        self.solve(p, lambda)
+    }
 }
 
 /// `½ λᵀ (A + diag(r)) λ + bᵀ λ`. Sizes must agree (panics otherwise).
@@ -785,9 +812,31 @@ impl ContactSolver for PgsSolver {
     }
 
     fn solve(&mut self, p: &ContactProblem, lambda: &mut [f64]) -> Result<SolveStats, CoreError> {
+        p.validate()?;
+        self.solve_valid(p, lambda)
+    }
+
+    fn solve_trusted(
+        &mut self,
+        p: &ContactProblem,
+        lambda: &mut [f64],
+    ) -> Result<SolveStats, CoreError> {
+        // Sizes and finiteness always (O(m)); symmetry, signs and the rest in debug builds.
+        p.validate_sizes()?;
+        #[cfg(debug_assertions)]
+        p.validate()?;
+        self.solve_valid(p, lambda)
+    }
+}
+
+impl PgsSolver {
+    /// The solve proper, on a problem that passed (at least) [`ContactProblem::validate_sizes`].
+    fn solve_valid(
+        &mut self,
+        p: &ContactProblem,
+        lambda: &mut [f64],
+    ) -> Result<SolveStats, CoreError> {
         let m = p.dim();
-        let m_checked = p.validate()?;
-        debug_assert_eq!(m, m_checked);
         check_len("lambda", m, lambda.len())?;
         self.setup(p)?;
         let tol = self.settings.tolerance;
