@@ -1,15 +1,14 @@
 //! The time-step recipe, stage by stage (see the crate docs for the equations).
 
+use cojump_core::all_terms::all_terms;
 use cojump_core::backend::{BackendError, BodyRole, StepStats};
 use cojump_core::configuration::integrate;
 use cojump_core::contact::solver::{ContactProblem, ContactSolver, SolveStats, SolveStatus};
 use cojump_core::contact::RowKind;
-use cojump_core::crba::{crba, factorize_mass_matrix, solve_mass_matrix};
-use cojump_core::jacobian::point_jacobian;
-use cojump_core::kinematics::forward_kinematics_velocity;
-use cojump_core::rnea::nonlinear_effects;
+use cojump_core::crba::solve_mass_matrix;
 use cojump_core::spatial::Vec3;
-use nalgebra::{DMatrix, Matrix3xX};
+use cojump_core::Model;
+use nalgebra::DMatrix;
 
 use crate::collision::{detect, tangents, Contact, ContactKey, Other};
 use crate::{NativeBackend, SolverChoice};
@@ -23,17 +22,51 @@ enum Block {
     Limit(usize, usize, f64),
 }
 
+/// One robot's part of a block's rows. A row of `J` is nonzero only on the support path of
+/// the body it acts on, `chain = [leaf, its ancestors…]` (descending dofs, ending at the root),
+/// and so is the same row of `W = D^{-1/2} L⁻ᵀ Jᵀ`, since `L⁻ᵀ` only moves entries to
+/// ancestors: rows are stored compactly along that chain (about half of a robot's dofs for a
+/// foot).
+#[derive(Clone, Copy, Debug, Default)]
+struct Side {
+    robot: usize,
+    /// The chain is `Workspace::chain[at..at + len]`.
+    at: usize,
+    len: usize,
+    /// Row k of the block along the chain: `jv[val + k len..][..len]` (and `wv` for `W`).
+    val: usize,
+}
+
+/// Where a block's rows live: its first row, row count, and its sides (robot a, then robot b
+/// for a robot–robot contact).
+#[derive(Clone, Copy, Debug, Default)]
+struct Layout {
+    row: usize,
+    nrows: usize,
+    sides: [Side; 2],
+    nsides: usize,
+}
+
+impl Layout {
+    fn sides(&self) -> &[Side] {
+        &self.sides[..self.nsides]
+    }
+}
+
 /// Buffers reused across steps; they grow to the largest problem seen and then stay.
 pub(crate) struct Workspace {
     contacts: Vec<Contact>,
     blocks: Vec<Block>,
+    /// Rows of each block of `blocks`.
+    layout: Vec<Layout>,
     rows: Vec<RowKind>,
-    /// Robots each row touches (second is `usize::MAX` for single-robot rows).
-    row_robots: Vec<(usize, usize)>,
-    /// Column k holds row k of J (stacked dofs of all robots).
-    jt: DMatrix<f64>,
-    /// Column k holds M⁻¹ (row k of J)ᵀ.
-    y: DMatrix<f64>,
+    /// Support chains of the sides (dofs of their robot).
+    chain: Vec<usize>,
+    /// Rows of `J` and of `W` along the chains (see [`Side`]).
+    jv: Vec<f64>,
+    wv: Vec<f64>,
+    /// `√D` of each robot's mass factor (stacked dofs).
+    d_sqrt: Vec<f64>,
     a: DMatrix<f64>,
     r: Vec<f64>,
     b: Vec<f64>,
@@ -41,7 +74,6 @@ pub(crate) struct Workspace {
     v_free: Vec<f64>,
     v_now: Vec<f64>,
     tmp: Vec<f64>,
-    jac3: Matrix3xX<f64>,
     /// Previous step's impulses by contact key, for warm starts.
     warm: Vec<(ContactKey, [f64; 3])>,
     warm_next: Vec<(ContactKey, [f64; 3])>,
@@ -57,10 +89,12 @@ impl Workspace {
         Workspace {
             contacts: Vec::with_capacity(64),
             blocks: Vec::with_capacity(64),
+            layout: Vec::with_capacity(64),
             rows: Vec::with_capacity(64),
-            row_robots: Vec::with_capacity(cap),
-            jt: DMatrix::zeros(nv_total, cap),
-            y: DMatrix::zeros(nv_total, cap),
+            chain: Vec::with_capacity(64 * nv_total),
+            jv: Vec::with_capacity(cap * nv_total),
+            wv: Vec::with_capacity(cap * nv_total),
+            d_sqrt: vec![0.0; nv_total],
             a: DMatrix::zeros(0, 0),
             r: Vec::with_capacity(cap),
             b: Vec::with_capacity(cap),
@@ -68,7 +102,6 @@ impl Workspace {
             v_free: vec![0.0; nv_total],
             v_now: vec![0.0; nv_total],
             tmp: vec![0.0; nv_total],
-            jac3: Matrix3xX::zeros(0),
             warm: Vec::with_capacity(64),
             warm_next: Vec::with_capacity(64),
             q_backup: Vec::new(),
@@ -77,14 +110,57 @@ impl Workspace {
         }
     }
 
-    fn ensure_rows(&mut self, m: usize) {
-        if m > self.jt.ncols() {
-            let nv = self.jt.nrows();
-            let cap = m.next_power_of_two();
-            self.jt = DMatrix::zeros(nv, cap);
-            self.y = DMatrix::zeros(nv, cap);
+    /// A side of `nrows` zero rows on robot `robot` along the support chain of dof `leaf`
+    /// (`None`: a body without dofs, e.g. the universe).
+    fn push_side(
+        &mut self,
+        model: &Model,
+        robot: usize,
+        leaf: Option<usize>,
+        nrows: usize,
+    ) -> Side {
+        let at = self.chain.len();
+        if let Some(leaf) = leaf {
+            let s = &model.dof_ancestor_start;
+            self.chain.push(leaf);
+            self.chain
+                .extend_from_slice(&model.dof_ancestors[s[leaf]..s[leaf + 1]]);
+        }
+        let len = self.chain.len() - at;
+        let val = self.jv.len();
+        self.jv.resize(val + nrows * len, 0.0);
+        Side {
+            robot,
+            at,
+            len,
+            val,
         }
     }
+
+    /// `(row k of the block) · v` over the stacked dofs, summed in ascending dof order.
+    fn row_dot(&self, robots: &[crate::Robot], l: &Layout, k: usize, v: &[f64]) -> f64 {
+        let mut sides = l.sides;
+        if l.nsides == 2 && robots[sides[1].robot].offset < robots[sides[0].robot].offset {
+            sides.swap(0, 1);
+        }
+        let mut s = 0.0;
+        for sd in &sides[..l.nsides] {
+            let off = robots[sd.robot].offset;
+            let row = &self.jv[sd.val + k * sd.len..][..sd.len];
+            let chain = &self.chain[sd.at..sd.at + sd.len];
+            for t in (0..sd.len).rev() {
+                s += row[t] * v[off + chain[t]];
+            }
+        }
+        s
+    }
+}
+
+/// The last dof of joint `joint` (the leaf of its support chain), `None` for the universe.
+fn leaf_dof(model: &Model, joint: usize) -> Option<usize> {
+    let j = &model.joints[joint];
+    let nv = j.dims().1;
+    (joint != 0 && nv > 0).then(|| j.idx_v + nv - 1)
 }
 
 pub(crate) fn make_solver(choice: SolverChoice) -> Box<dyn ContactSolver + Send> {
@@ -120,14 +196,11 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         ws.v_backup[i].extend_from_slice(&r.v);
         let m = &r.model;
         let nv = m.nv;
-        let bias = nonlinear_effects(m, &mut r.data, &r.q, &r.v)?;
+        // Bias, M and its factor, and the world placements, motion subspaces and body
+        // velocities (for collision and contact Jacobians), from one position pass.
+        all_terms(m, &mut r.data, &r.q, &r.v)?;
         let rhs = &mut ws.tmp[..nv];
-        rhs.copy_from_slice(bias.as_slice());
-        crba(m, &mut r.data, &r.q)?;
-        factorize_mass_matrix(m, &mut r.data);
-        // Placements, world motion subspaces and body velocities for collision and contact
-        // Jacobians.
-        forward_kinematics_velocity(m, &mut r.data, &r.q, &r.v)?;
+        rhs.copy_from_slice(r.data.tau.as_slice());
         // Generalised force of the base wrench: τ_k = s_k · (wrench about the world origin).
         let p = r.data.x_world_joint[1].translation;
         let wrench = cojump_core::Force::new(
@@ -146,6 +219,7 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
             r.v_free[d] = r.v[d] + dt * rhs[d];
             ws.v_free[r.offset + d] = r.v_free[d];
             ws.v_now[r.offset + d] = r.v[d];
+            ws.d_sqrt[r.offset + d] = r.data.mass_factor[(d, d)].sqrt();
         }
     }
 
@@ -177,17 +251,13 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
             }
         }
     }
-    let m_rows: usize = ws
-        .blocks
-        .iter()
-        .map(|b| if matches!(b, Block::Contact(_)) { 3 } else { 1 })
-        .sum();
-    ws.ensure_rows(m_rows);
-    ws.row_robots.clear();
+    ws.layout.clear();
+    ws.chain.clear();
+    ws.jv.clear();
     ws.b.clear();
     ws.r.clear();
 
-    // Stage 4: rows of J (as columns of Jᵀ), b, friction coefficients.
+    // Stage 4: rows of J along their support chains, b, friction coefficients.
     let mut row = 0;
     for bi in 0..ws.blocks.len() {
         match ws.blocks[bi] {
@@ -195,68 +265,65 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
                 let c = ws.contacts[ci];
                 let n = c.point.normal;
                 let (t1, t2) = tangents(&n);
-                for k in 0..3 {
-                    ws.jt.column_mut(row + k).fill(0.0);
-                }
-                let add_side =
-                    |ws: &mut Workspace, robot: &crate::Robot, joint: usize, sign: f64| {
-                        if ws.jac3.ncols() != robot.model.nv {
-                            ws.jac3 = Matrix3xX::zeros(robot.model.nv);
+                let dirs = [n, t1, t2];
+                let mut l = Layout {
+                    row,
+                    nrows: 3,
+                    ..Layout::default()
+                };
+                // J of the point on one side: n, t1, t2 dotted with the point's velocity
+                // per unit speed of each support dof.
+                let side = |ws: &mut Workspace, ri: usize, joint: usize, sign: f64| -> Side {
+                    let robot = &w.robots[ri];
+                    let leaf = leaf_dof(&robot.model, joint);
+                    let sd = ws.push_side(&robot.model, ri, leaf, 3);
+                    for t in 0..sd.len {
+                        let d = ws.chain[sd.at + t];
+                        let lin = robot.data.s_world[d].linear_at(&c.point.position);
+                        for (k, dir) in dirs.iter().enumerate() {
+                            ws.jv[sd.val + k * sd.len + t] = sign * dir.dot(&lin);
                         }
-                        // Sizes match by construction.
-                        let _ = point_jacobian(
-                            &robot.model,
-                            &robot.data,
-                            joint,
-                            &c.point.position,
-                            &mut ws.jac3,
-                        );
-                        for (k, dir) in [n, t1, t2].iter().enumerate() {
-                            for d in 0..robot.model.nv {
-                                let col = ws.jac3.column(d);
-                                ws.jt[(robot.offset + d, row + k)] += sign * dir.dot(&col);
-                            }
-                        }
-                    };
+                    }
+                    sd
+                };
                 let ra = &w.robots[c.robot];
-                add_side(ws, ra, ra.geoms[c.geom].joint, 1.0);
-                let (rb_index, mu_other) = match c.other {
-                    Other::Static(s) => (usize::MAX, w.statics[s].friction),
+                l.sides[0] = side(ws, c.robot, ra.geoms[c.geom].joint, 1.0);
+                l.nsides = 1;
+                let mu_other = match c.other {
+                    Other::Static(s) => w.statics[s].friction,
                     Other::Robot(rb, gb) => {
                         let robot_b = &w.robots[rb];
-                        add_side(ws, robot_b, robot_b.geoms[gb].joint, -1.0);
-                        (rb, robot_b.params.friction)
+                        l.sides[1] = side(ws, rb, robot_b.geoms[gb].joint, -1.0);
+                        l.nsides = 2;
+                        robot_b.params.friction
                     }
                 };
-                let col = |ws: &Workspace, k: usize, v: &[f64]| -> f64 {
-                    ws.jt
-                        .column(row + k)
-                        .iter()
-                        .zip(v)
-                        .map(|(a, b)| a * b)
-                        .sum()
-                };
-                let slip = (col(ws, 1, &ws.v_now).powi(2) + col(ws, 2, &ws.v_now).powi(2)).sqrt();
+                let dot = |k: usize, v: &[f64]| ws.row_dot(&w.robots, &l, k, v);
+                let slip = (dot(1, &ws.v_now).powi(2) + dot(2, &ws.v_now).powi(2)).sqrt();
                 let mine = ra.params.friction;
                 let mu = if slip < settings.stick_velocity {
                     0.5 * (mine.static_mu + mu_other.static_mu)
                 } else {
                     0.5 * (mine.dynamic_mu + mu_other.dynamic_mu)
                 };
+                let bn = dot(0, &ws.v_free) + stabilization(c.point.depth, dt, &settings);
+                let bt1 = dot(1, &ws.v_free);
+                let bt2 = dot(2, &ws.v_free);
                 ws.rows.push(RowKind::Cone { mu });
-                let bn = col(ws, 0, &ws.v_free) + stabilization(c.point.depth, dt, &settings);
-                let bt1 = col(ws, 1, &ws.v_free);
-                let bt2 = col(ws, 2, &ws.v_free);
                 ws.b.extend_from_slice(&[bn, bt1, bt2]);
-                for _ in 0..3 {
-                    ws.row_robots.push((c.robot, rb_index));
-                }
+                ws.layout.push(l);
                 row += 3;
             }
             Block::Limit(ri, dof, sign) => {
                 let r = &w.robots[ri];
-                ws.jt.column_mut(row).fill(0.0);
-                ws.jt[(r.offset + dof, row)] = sign;
+                let sd = ws.push_side(&r.model, ri, Some(dof), 1);
+                ws.jv[sd.val] = sign;
+                ws.layout.push(Layout {
+                    row,
+                    nrows: 1,
+                    sides: [sd, Side::default()],
+                    nsides: 1,
+                });
                 let j = &r.model.joints[r.model.dof_joint[dof]];
                 let q = r.q[j.idx_q];
                 let gap = if sign > 0.0 {
@@ -266,30 +333,38 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
                 };
                 ws.rows.push(RowKind::Unilateral);
                 ws.b.push(sign * ws.v_free[r.offset + dof] + stabilization(-gap, dt, &settings));
-                ws.row_robots.push((ri, usize::MAX));
                 row += 1;
             }
         }
     }
+    let m_rows = row;
 
-    // Delassus A = J M⁻¹ Jᵀ = Wᵀ W with W = D^{-1/2} L⁻ᵀ Jᵀ from the factor M = Lᵀ D L
-    // (MuJoCo's "solveM2"): half a solve per row, and L⁻ᵀ of a sparse row only touches its
-    // dofs' ancestors. `y` holds W; rows of different robots do not couple.
-    for k in 0..m_rows {
-        let (ra, rb) = ws.row_robots[k];
-        for ri in [ra, rb] {
-            if ri == usize::MAX {
-                continue;
-            }
-            let r = &w.robots[ri];
+    // Delassus A = J M⁻¹ Jᵀ = W Wᵀ with the rows of W = D^{-1/2} L⁻ᵀ (rows of J) from the
+    // factor M = Lᵀ D L (MuJoCo's "solveM2"): half a solve per row, along the row's chain
+    // only (the ancestors of chain[t] are chain[t + 1..]).
+    ws.wv.clear();
+    ws.wv.extend_from_slice(&ws.jv);
+    for l in &ws.layout {
+        for sd in l.sides() {
+            let r = &w.robots[sd.robot];
             let nv = r.model.nv;
-            let x = &mut ws.tmp[..nv];
-            for d in 0..nv {
-                x[d] = ws.jt[(r.offset + d, k)];
-            }
-            half_solve(&r.model, &r.data, x);
-            for d in 0..nv {
-                ws.y[(r.offset + d, k)] = x[d];
+            let h = r.data.mass_factor.as_slice();
+            let chain = &ws.chain[sd.at..sd.at + sd.len];
+            for k in 0..l.nrows {
+                let x = &mut ws.wv[sd.val + k * sd.len..][..sd.len];
+                for t in 0..sd.len {
+                    let xt = x[t];
+                    if xt == 0.0 {
+                        continue;
+                    }
+                    let dk = chain[t];
+                    for u in t + 1..sd.len {
+                        x[u] -= h[dk + chain[u] * nv] * xt;
+                    }
+                }
+                for t in 0..sd.len {
+                    x[t] /= ws.d_sqrt[r.offset + chain[t]];
+                }
             }
         }
     }
@@ -303,23 +378,52 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         buf.resize(m_rows * m_rows, 0.0);
         ws.a = DMatrix::from_vec(m_rows, m_rows, buf);
     }
-    for i in 0..m_rows {
-        let (ia, ib) = ws.row_robots[i];
-        for j in i..m_rows {
-            let (ja, jb) = ws.row_robots[j];
-            let mut s = 0.0;
-            for ri in [ia, ib] {
-                if ri == usize::MAX || (ri != ja && ri != jb) {
-                    continue;
-                }
-                let r = &w.robots[ri];
-                let (ci, cj) = (ws.y.column(i), ws.y.column(j));
-                for d in r.offset..r.offset + r.model.nv {
-                    s += ci[d] * cj[d];
+    // Rows of one robot meet on the common part of their chains, a common tail (two paths
+    // to the root share the root's side of their meeting dof); rows of different robots do
+    // not couple. Sums run in ascending dof order.
+    for (bi, li) in ws.layout.iter().enumerate() {
+        for lj in &ws.layout[bi..] {
+            // (side of i, side of j, common tail length) for each robot both touch.
+            let mut meet = [(Side::default(), Side::default(), 0usize); 2];
+            let mut n_meet = 0;
+            for si in li.sides() {
+                for sj in lj.sides() {
+                    if si.robot != sj.robot {
+                        continue;
+                    }
+                    let (ci, cj) = (
+                        &ws.chain[si.at..si.at + si.len],
+                        &ws.chain[sj.at..sj.at + sj.len],
+                    );
+                    let common = ci
+                        .iter()
+                        .rev()
+                        .zip(cj.iter().rev())
+                        .take_while(|(a, b)| a == b)
+                        .count();
+                    meet[n_meet] = (*si, *sj, common);
+                    n_meet += 1;
                 }
             }
-            ws.a[(i, j)] = s;
-            ws.a[(j, i)] = s;
+            for ki in 0..li.nrows {
+                let i = li.row + ki;
+                for kj in 0..lj.nrows {
+                    let j = lj.row + kj;
+                    if j < i {
+                        continue;
+                    }
+                    let mut s = 0.0;
+                    for (si, sj, common) in &meet[..n_meet] {
+                        let wi = &ws.wv[si.val + ki * si.len..][..si.len];
+                        let wj = &ws.wv[sj.val + kj * sj.len..][..sj.len];
+                        for u in 1..=*common {
+                            s += wi[si.len - u] * wj[sj.len - u];
+                        }
+                    }
+                    ws.a[(i, j)] = s;
+                    ws.a[(j, i)] = s;
+                }
+            }
         }
     }
     for i in 0..m_rows {
@@ -349,7 +453,7 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
             b: &ws.b,
             rows: &ws.rows,
         };
-        w.solver.solve(&problem, &mut ws.lambda)?
+        w.solver.solve_trusted(&problem, &mut ws.lambda)?
     } else {
         SolveStats {
             iterations: 0,
@@ -365,12 +469,17 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         // v⁺ = v_free + M⁻¹ Jᵀ λ: one full solve of the generalised impulse.
         let x = &mut ws.tmp[..nv];
         x.fill(0.0);
-        for k in 0..m_rows {
-            let (a, b) = ws.row_robots[k];
-            if (a == ri || b == ri) && ws.lambda[k] != 0.0 {
-                let col = ws.jt.column(k);
-                for d in 0..nv {
-                    x[d] += col[r.offset + d] * ws.lambda[k];
+        for l in &ws.layout {
+            for sd in l.sides().iter().filter(|sd| sd.robot == ri) {
+                let chain = &ws.chain[sd.at..sd.at + sd.len];
+                for k in 0..l.nrows {
+                    let lk = ws.lambda[l.row + k];
+                    if lk != 0.0 {
+                        let jrow = &ws.jv[sd.val + k * sd.len..][..sd.len];
+                        for (d, jd) in chain.iter().zip(jrow) {
+                            x[*d] += jd * lk;
+                        }
+                    }
                 }
             }
         }
@@ -486,25 +595,5 @@ impl Workspace {
             }
         }
         out
-    }
-}
-
-/// `x ← D^{-1/2} L⁻ᵀ x` for the factor `M = Lᵀ D L` in `data.mass_factor` (strictly lower
-/// part `L`, diagonal `D`), so that `xᵀx = bᵀ M⁻¹ b` for the input `b`.
-fn half_solve(model: &cojump_core::Model, data: &cojump_core::Data, x: &mut [f64]) {
-    let h = &data.mass_factor;
-    for k in (0..model.nv).rev() {
-        let xk = x[k];
-        if xk == 0.0 {
-            continue;
-        }
-        let mut i = model.dof_parent[k];
-        while i != cojump_core::model::NO_DOF {
-            x[i] -= h[(k, i)] * xk;
-            i = model.dof_parent[i];
-        }
-    }
-    for k in 0..model.nv {
-        x[k] /= h[(k, k)].sqrt();
     }
 }
