@@ -17,7 +17,7 @@ use nalgebra::DMatrix;
 use crate::data::Data;
 use crate::error::{check_len, Result};
 use crate::kinematics::local_positions;
-use crate::model::{Joint, JointKind, Model, NO_DOF};
+use crate::model::{Joint, JointKind, Model};
 use crate::rnea::{local_subspace, subspace_dot};
 use crate::spatial::{Force, SpatialInertia, Vec3};
 
@@ -270,13 +270,22 @@ pub fn solve_mass_matrix(model: &Model, data: &Data, x: &mut [f64]) -> Result<()
     check_len("x", model.nv, x.len())?;
     let nv = model.nv;
     let h = data.mass_factor.as_slice();
-    let parent = &model.dof_parent;
+    let start = &model.dof_ancestor_start;
+    let anc = &model.dof_ancestors;
+    // As in `factorize_mass_matrix`: the precomputed chains (nearest ancestor first, the order
+    // of the `dof_parent` walk) give independent indices instead of a chain of dependent
+    // loads. What makes the unchecked accesses sound: h is nv × nv, x has nv entries and every
+    // index in `dof_ancestors` is below nv.
+    assert!(h.len() == nv * nv && start.len() == nv + 1);
+    debug_assert!(anc.iter().all(|&i| i < nv));
     // Lᵀ y = b, leaves to root.
     for k in (0..nv).rev() {
-        let mut i = parent[k];
-        while i != NO_DOF {
-            x[i] -= h[k + i * nv] * x[k];
-            i = parent[i];
+        let xk = x[k];
+        // SAFETY: see above.
+        unsafe {
+            for &i in anc.get_unchecked(start[k]..start[k + 1]) {
+                *x.get_unchecked_mut(i) -= *h.get_unchecked(k + i * nv) * xk;
+            }
         }
     }
     for k in 0..nv {
@@ -284,11 +293,14 @@ pub fn solve_mass_matrix(model: &Model, data: &Data, x: &mut [f64]) -> Result<()
     }
     // L x = z, root to leaves.
     for k in 0..nv {
-        let mut i = parent[k];
-        while i != NO_DOF {
-            x[k] -= h[k + i * nv] * x[i];
-            i = parent[i];
+        let mut xk = x[k];
+        // SAFETY: see above.
+        unsafe {
+            for &i in anc.get_unchecked(start[k]..start[k + 1]) {
+                xk -= *h.get_unchecked(k + i * nv) * *x.get_unchecked(i);
+            }
         }
+        x[k] = xk;
     }
     Ok(())
 }
