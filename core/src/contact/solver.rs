@@ -618,15 +618,25 @@ impl PgsSolver {
             return None;
         }
         // H E, Eᵀ H E + curvature, −Eᵀ y.
-        self.he.clear();
-        self.he.resize(m * nv, 0.0);
+        // Every column is written in full by its first row (l ≥ 1), so the buffer only grows
+        // and is never zeroed.
+        if self.he.len() < m * nv {
+            self.he.resize(m * nv, 0.0);
+        }
         for (q, &(k, l, w)) in self.vars.iter().enumerate() {
             let col = &mut self.he[q * m..(q + 1) * m];
             for c in 0..l {
                 let j = k + c;
                 let wc = w[c];
-                for (hi, ai) in col.iter_mut().zip(&a[j * m..(j + 1) * m]) {
-                    *hi += wc * ai;
+                let aj = &a[j * m..(j + 1) * m];
+                if c == 0 {
+                    for (hi, ai) in col.iter_mut().zip(aj) {
+                        *hi = wc * ai;
+                    }
+                } else {
+                    for (hi, ai) in col.iter_mut().zip(aj) {
+                        *hi += wc * ai;
+                    }
                 }
                 col[j] += wc * p.r[j];
             }
