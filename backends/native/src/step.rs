@@ -148,11 +148,35 @@ impl Workspace {
             let off = robots[sd.robot].offset;
             let row = &self.jv[sd.val + k * sd.len..][..sd.len];
             let chain = &self.chain[sd.at..sd.at + sd.len];
-            for t in (0..sd.len).rev() {
-                s += row[t] * v[off + chain[t]];
+            let v = &v[off..];
+            for (j, d) in row.iter().rev().zip(chain.iter().rev()) {
+                s += j * v[*d];
             }
         }
         s
+    }
+}
+
+/// `acc[ki][kj] += (row ki of W on side i) · (row kj on side j)` over each `(side i, side j,
+/// common tail)` of `meet`, for blocks of `NI` and `NJ` rows: one pass over the tail for all
+/// the block pair's entries, each summed root first (ascending dofs) as a dense product would.
+fn tail_dots<const NI: usize, const NJ: usize>(
+    wv: &[f64],
+    meet: &[(Side, Side, usize)],
+    acc: &mut [[f64; 3]; 3],
+) {
+    for (si, sj, common) in meet {
+        let wi = &wv[si.val..si.val + NI * si.len];
+        let wj = &wv[sj.val..sj.val + NJ * sj.len];
+        for u in 1..=*common {
+            let xi: [f64; NI] = core::array::from_fn(|k| wi[k * si.len + si.len - u]);
+            let xj: [f64; NJ] = core::array::from_fn(|k| wj[k * sj.len + sj.len - u]);
+            for ki in 0..NI {
+                for kj in 0..NJ {
+                    acc[ki][kj] += xi[ki] * xj[kj];
+                }
+            }
+        }
     }
 }
 
@@ -405,23 +429,21 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
                     n_meet += 1;
                 }
             }
+            let mut acc = [[0.0f64; 3]; 3];
+            match (li.nrows, lj.nrows) {
+                (3, 3) => tail_dots::<3, 3>(&ws.wv, &meet[..n_meet], &mut acc),
+                (3, _) => tail_dots::<3, 1>(&ws.wv, &meet[..n_meet], &mut acc),
+                (_, 3) => tail_dots::<1, 3>(&ws.wv, &meet[..n_meet], &mut acc),
+                _ => tail_dots::<1, 1>(&ws.wv, &meet[..n_meet], &mut acc),
+            }
             for ki in 0..li.nrows {
                 let i = li.row + ki;
                 for kj in 0..lj.nrows {
                     let j = lj.row + kj;
-                    if j < i {
-                        continue;
+                    if j >= i {
+                        ws.a[(i, j)] = acc[ki][kj];
+                        ws.a[(j, i)] = acc[ki][kj];
                     }
-                    let mut s = 0.0;
-                    for (si, sj, common) in &meet[..n_meet] {
-                        let wi = &ws.wv[si.val + ki * si.len..][..si.len];
-                        let wj = &ws.wv[sj.val + kj * sj.len..][..sj.len];
-                        for u in 1..=*common {
-                            s += wi[si.len - u] * wj[sj.len - u];
-                        }
-                    }
-                    ws.a[(i, j)] = s;
-                    ws.a[(j, i)] = s;
                 }
             }
         }
