@@ -5,13 +5,14 @@
 //! PD control is not in the backend: `actuator` turns joint targets into torques, so every
 //! backend sees the same torques.
 
+use alloc::format;
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 
 use crate::contact::geometry::Collider;
 use crate::error::CoreError;
 use crate::model::Model;
-use crate::spatial::{Force, Se3, Vec3};
+use crate::spatial::{Force, Inertia, Se3, Vec3};
 
 /// The physics substep of the paper's setup (legged_gym's sim dt): 5 ms, 4 substeps per
 /// 50 Hz policy step.
@@ -342,4 +343,88 @@ pub fn check_finite(robot: &str, what: &'static str, x: &[f64]) -> Result<(), Ba
             value: x[index],
         }),
     }
+}
+
+/// The checks of [`PhysicsBackend::set_state`], in the order every backend applies them:
+/// `q` finite, `v` finite, then sizes and unit quaternion
+/// ([`check_state`](crate::configuration::check_state)).
+pub fn check_set_state(
+    robot: &str,
+    model: &Model,
+    q: &[f64],
+    v: &[f64],
+) -> Result<(), BackendError> {
+    check_finite(robot, "q", q)?;
+    check_finite(robot, "v", v)?;
+    crate::configuration::check_state(model, q, Some(v), None)?;
+    Ok(())
+}
+
+/// The checks of [`PhysicsBackend::set_joint_torques`]: `tau` has `expected` entries (a
+/// [`CoreError::DimensionMismatch`] on `"joint torques"`) and is finite.
+pub fn check_joint_torques(robot: &str, expected: usize, tau: &[f64]) -> Result<(), BackendError> {
+    if tau.len() != expected {
+        return Err(BackendError::Core(CoreError::DimensionMismatch {
+            what: "joint torques",
+            expected,
+            got: tau.len(),
+        }));
+    }
+    check_finite(robot, "tau", tau)
+}
+
+/// The check of [`PhysicsBackend::set_base_wrench`]: all six components finite.
+pub fn check_base_wrench(robot: &str, wrench: &Force) -> Result<(), BackendError> {
+    check_finite(robot, "base wrench", wrench.to_vector().as_slice())
+}
+
+/// The check of [`PhysicsBackend::step`]: `dt` finite and positive.
+pub fn check_dt(dt: f64) -> Result<(), BackendError> {
+    if dt.is_finite() && dt > 0.0 {
+        Ok(())
+    } else {
+        Err(BackendError::Scene(format!(
+            "dt must be positive, got {dt}"
+        )))
+    }
+}
+
+/// The check of a scene robot's initial state when a backend builds its world: sizes and
+/// unit quaternion, refused as a [`BackendError::Scene`] naming the robot.
+pub fn check_initial_state(robot: &SceneRobot) -> Result<(), BackendError> {
+    crate::configuration::check_state(&robot.model, &robot.q, Some(&robot.v), None)
+        .map_err(|e| BackendError::Scene(format!("robot \"{}\": initial state: {e}", robot.name)))
+}
+
+/// The base inertia with dynamics parameters `p` applied, after checking them (finite,
+/// friction ≥ 0, a base that keeps some mass). Every backend uses this rule: the added mass
+/// sits at the shifted centre of mass and the rotational inertia scales with the mass, as a
+/// uniformly heavier trunk would.
+pub fn base_inertia_with(
+    robot: &str,
+    base: &Inertia,
+    p: &DynamicsParams,
+) -> Result<Inertia, BackendError> {
+    let f = &p.friction;
+    let finite = [f.static_mu, f.dynamic_mu, p.added_base_mass]
+        .iter()
+        .chain(p.com_offset.iter())
+        .all(|x| x.is_finite());
+    if !finite || f.static_mu < 0.0 || f.dynamic_mu < 0.0 {
+        return Err(BackendError::Scene(format!(
+            "robot \"{robot}\": dynamics parameters must be finite, friction ≥ 0"
+        )));
+    }
+    let mass = base.mass + p.added_base_mass;
+    if mass <= 0.0 {
+        return Err(BackendError::Scene(format!(
+            "robot \"{robot}\": added mass {} leaves the base with no mass",
+            p.added_base_mass
+        )));
+    }
+    Ok(Inertia::new(
+        mass,
+        base.com + p.com_offset,
+        base.inertia_com * (mass / base.mass.max(1e-12)),
+    ))
 }

@@ -11,10 +11,10 @@ use std::ffi::{c_char, c_int, CStr, CString};
 use std::mem::MaybeUninit;
 
 use cojump_core::backend::{
-    check_finite, BackendError, BodyRole, ContactReport, DynamicsParams, Friction, PhysicsBackend,
-    Scene, StepStats,
+    base_inertia_with, check_base_wrench, check_dt, check_initial_state, check_joint_torques,
+    check_set_state, BackendError, BodyRole, ContactReport, DynamicsParams, Friction,
+    PhysicsBackend, Scene, StepStats,
 };
-use cojump_core::configuration::check_state;
 use cojump_core::model::JointKind;
 use cojump_core::spatial::{quaternion_xyzw_to_matrix, Force, Inertia, Mat3, Vec3};
 use cojump_core::{CoreError, Model};
@@ -183,8 +183,7 @@ impl MujocoBackend {
             )));
         }
         for r in &scene.robots {
-            check_state(&r.model, &r.q, Some(&r.v), None)
-                .map_err(|e| scene_err(format!("robot \"{}\": initial state: {e}", r.name)))?;
+            check_initial_state(r)?;
         }
         let doc = mjcf::generate(scene, &settings.mjcf).map_err(|e| scene_err(e.to_string()))?;
         let raw = load(&doc.xml)?;
@@ -425,34 +424,15 @@ impl MujocoBackend {
         refresh: bool,
     ) -> Result<(), BackendError> {
         let rb = self.robots.get(r).ok_or(BackendError::UnknownRobot(r))?;
-        let f = &p.friction;
-        let finite = [f.static_mu, f.dynamic_mu, p.added_base_mass]
-            .iter()
-            .chain(p.com_offset.iter())
-            .all(|x| x.is_finite());
-        if !finite || f.static_mu < 0.0 || f.dynamic_mu < 0.0 {
-            return Err(scene_err(format!(
-                "robot \"{}\": dynamics parameters must be finite, friction ≥ 0",
-                rb.name
-            )));
-        }
         let base = rb.base_inertia;
-        let mass = base.mass + p.added_base_mass;
-        if mass <= 0.0 {
-            return Err(scene_err(format!(
-                "robot \"{}\": added mass {} leaves the base with no mass",
-                rb.name, p.added_base_mass
-            )));
-        }
+        let inertia = base_inertia_with(&rb.name, &base, p)?;
+        let mass = inertia.mass;
         let ratio = mass / base.mass.max(1e-12);
         let (mass0, ipos0, inertia0, body) = (rb.mass0, rb.ipos0, rb.inertia0, rb.root_body);
         // The same change as the native backend: the added mass sits at the shifted centre
         // of mass and the rotational inertia scales with the mass (principal axes kept).
         let rb = &mut self.robots[r];
-        rb.model.set_body_inertia(
-            1,
-            Inertia::new(mass, base.com + p.com_offset, base.inertia_com * ratio),
-        )?;
+        rb.model.set_body_inertia(1, inertia)?;
         rb.params = *p;
         let nbody = self.m().nbody as usize;
         let m = self.m();
@@ -655,9 +635,7 @@ impl PhysicsBackend for MujocoBackend {
 
     fn set_state(&mut self, r: usize, q: &[f64], v: &[f64]) -> Result<(), BackendError> {
         let rb = self.robot(r)?;
-        check_finite(&rb.name, "q", q)?;
-        check_finite(&rb.name, "v", v)?;
-        check_state(&rb.model, q, Some(v), None)?;
+        check_set_state(&rb.name, &rb.model, q, v)?;
         let rb = &mut self.robots[r];
         rb.q.copy_from_slice(q);
         rb.v.copy_from_slice(v);
@@ -676,14 +654,7 @@ impl PhysicsBackend for MujocoBackend {
 
     fn set_joint_torques(&mut self, r: usize, tau: &[f64]) -> Result<(), BackendError> {
         let rb = self.robot(r)?;
-        if tau.len() != rb.tau.len() {
-            return Err(BackendError::Core(CoreError::DimensionMismatch {
-                what: "joint torques",
-                expected: rb.tau.len(),
-                got: tau.len(),
-            }));
-        }
-        check_finite(&rb.name, "tau", tau)?;
+        check_joint_torques(&rb.name, rb.tau.len(), tau)?;
         let nu = self.m().nu as usize;
         // SAFETY: ctrl has nu entries; actuator ids < nu.
         let ctrl = unsafe { Self::arr(self.d().ctrl, nu) };
@@ -697,15 +668,13 @@ impl PhysicsBackend for MujocoBackend {
 
     fn set_base_wrench(&mut self, r: usize, wrench: &Force) -> Result<(), BackendError> {
         let rb = self.robot(r)?;
-        check_finite(&rb.name, "base wrench", wrench.to_vector().as_slice())?;
+        check_base_wrench(&rb.name, wrench)?;
         self.robots[r].wrench = *wrench;
         Ok(())
     }
 
     fn step(&mut self, dt: f64) -> Result<StepStats, BackendError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(scene_err(format!("dt must be positive, got {dt}")));
-        }
+        check_dt(dt)?;
         let n = (dt / self.settings.max_substep - 1e-9).ceil().max(1.0) as usize;
         let h = dt / n as f64;
         let (nq, nv) = (self.m().nq as usize, self.m().nv as usize);

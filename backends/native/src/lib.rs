@@ -37,10 +37,10 @@ pub mod collision;
 mod step;
 
 use cojump_core::backend::{
-    check_finite, BackendError, ContactReport, DynamicsParams, PhysicsBackend, Scene, StaticGeom,
-    StepStats,
+    base_inertia_with, check_base_wrench, check_dt, check_initial_state, check_joint_torques,
+    check_set_state, BackendError, ContactReport, DynamicsParams, PhysicsBackend, Scene,
+    StaticGeom, StepStats,
 };
-use cojump_core::configuration::check_state;
 use cojump_core::contact::solver::ContactSolver;
 use cojump_core::spatial::{Force, Inertia, Vec3};
 use cojump_core::{Data, Model};
@@ -144,9 +144,7 @@ impl NativeBackend {
                     r.name
                 )));
             }
-            check_state(m, &r.q, Some(&r.v), None).map_err(|e| {
-                BackendError::Scene(format!("robot \"{}\": initial state: {e}", r.name))
-            })?;
+            check_initial_state(r)?;
             let geoms = collision::geoms_of(m);
             robots.push(Robot {
                 name: r.name.clone(),
@@ -230,9 +228,7 @@ impl PhysicsBackend for NativeBackend {
 
     fn set_state(&mut self, r: usize, q: &[f64], v: &[f64]) -> Result<(), BackendError> {
         let robot = self.robot_mut(r)?;
-        check_finite(&robot.name, "q", q)?;
-        check_finite(&robot.name, "v", v)?;
-        check_state(&robot.model, q, Some(v), None)?;
+        check_set_state(&robot.name, &robot.model, q, v)?;
         robot.q.copy_from_slice(q);
         robot.v.copy_from_slice(v);
         Ok(())
@@ -247,68 +243,28 @@ impl PhysicsBackend for NativeBackend {
 
     fn set_dynamics_params(&mut self, r: usize, p: &DynamicsParams) -> Result<(), BackendError> {
         let robot = self.robot_mut(r)?;
-        let f = &p.friction;
-        let finite = [f.static_mu, f.dynamic_mu, p.added_base_mass]
-            .iter()
-            .chain(p.com_offset.iter())
-            .all(|x| x.is_finite());
-        if !finite || f.static_mu < 0.0 || f.dynamic_mu < 0.0 {
-            return Err(BackendError::Scene(format!(
-                "robot \"{}\": dynamics parameters must be finite, friction ≥ 0",
-                robot.name
-            )));
-        }
-        let base = robot.base_inertia;
-        let mass = base.mass + p.added_base_mass;
-        if mass <= 0.0 {
-            return Err(BackendError::Scene(format!(
-                "robot \"{}\": added mass {} leaves the base with no mass",
-                robot.name, p.added_base_mass
-            )));
-        }
-        // The added mass sits at the (shifted) centre of mass; the rotational inertia scales
-        // with the mass, as a uniformly heavier trunk would.
-        robot.model.set_body_inertia(
-            1,
-            Inertia::new(
-                mass,
-                base.com + p.com_offset,
-                base.inertia_com * (mass / base.mass.max(1e-12)),
-            ),
-        )?;
+        let base = base_inertia_with(&robot.name, &robot.base_inertia, p)?;
+        robot.model.set_body_inertia(1, base)?;
         robot.params = *p;
         Ok(())
     }
 
     fn set_joint_torques(&mut self, r: usize, tau: &[f64]) -> Result<(), BackendError> {
         let robot = self.robot_mut(r)?;
-        if tau.len() != robot.tau.len() {
-            return Err(BackendError::Core(
-                cojump_core::CoreError::DimensionMismatch {
-                    what: "joint torques",
-                    expected: robot.tau.len(),
-                    got: tau.len(),
-                },
-            ));
-        }
-        check_finite(&robot.name, "tau", tau)?;
+        check_joint_torques(&robot.name, robot.tau.len(), tau)?;
         robot.tau.copy_from_slice(tau);
         Ok(())
     }
 
     fn set_base_wrench(&mut self, r: usize, wrench: &Force) -> Result<(), BackendError> {
         let robot = self.robot_mut(r)?;
-        check_finite(&robot.name, "base wrench", wrench.to_vector().as_slice())?;
+        check_base_wrench(&robot.name, wrench)?;
         robot.wrench = *wrench;
         Ok(())
     }
 
     fn step(&mut self, dt: f64) -> Result<StepStats, BackendError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(BackendError::Scene(format!(
-                "dt must be positive, got {dt}"
-            )));
-        }
+        check_dt(dt)?;
         step::step(self, dt)
     }
 

@@ -57,15 +57,16 @@
 //! [`RobotPair`]: cojump_core::backend::RobotPair
 
 use cojump_core::backend::{
-    check_finite, BackendError, BodyRole, ContactReport, DynamicsParams, PhysicsBackend, Scene,
-    StepStats,
+    base_inertia_with, check_base_wrench, check_dt, check_finite, check_initial_state,
+    check_joint_torques, check_set_state, BackendError, BodyRole, ContactReport, DynamicsParams,
+    PhysicsBackend, Scene, StepStats,
 };
-use cojump_core::configuration::{base_placement, check_state};
+use cojump_core::configuration::base_placement;
 use cojump_core::contact::geometry::Collider as CoreCollider;
 use cojump_core::kinematics::forward_kinematics;
 use cojump_core::model::{JointKind, Shape};
 use cojump_core::spatial::{matrix_to_quaternion_xyzw, Force, Inertia, Mat3, Se3, Vec3};
-use cojump_core::{CoreError, Data, Model};
+use cojump_core::{Data, Model};
 
 use rapier3d_f64::geometry::NEW_CONTACT_BIT;
 use rapier3d_f64::math::{Matrix, Pose, Rotation, Vector};
@@ -232,41 +233,6 @@ fn groups(memberships: u32, filter: u32) -> rp::InteractionGroups {
         rp::Group::from_bits_truncate(filter),
         rp::InteractionTestMode::And,
     )
-}
-
-/// The base inertia with dynamics parameters applied (the native backend's rule: the added
-/// mass sits at the shifted centre of mass, the rotational inertia scales with the mass).
-fn base_inertia_with(
-    robot: &str,
-    base: &Inertia,
-    p: &DynamicsParams,
-) -> Result<Inertia, BackendError> {
-    let f = &p.friction;
-    let finite = [f.static_mu, f.dynamic_mu, p.added_base_mass]
-        .iter()
-        .chain(p.com_offset.iter())
-        .all(|x| x.is_finite());
-    if !finite || f.static_mu < 0.0 || f.dynamic_mu < 0.0 {
-        return Err(scene_error(
-            robot,
-            "dynamics parameters must be finite, friction ≥ 0",
-        ));
-    }
-    let mass = base.mass + p.added_base_mass;
-    if mass <= 0.0 {
-        return Err(scene_error(
-            robot,
-            format!(
-                "added mass {} leaves the base with no mass",
-                p.added_base_mass
-            ),
-        ));
-    }
-    Ok(Inertia::new(
-        mass,
-        base.com + p.com_offset,
-        base.inertia_com * (mass / base.mass.max(1e-12)),
-    ))
 }
 
 impl RapierBackend {
@@ -707,8 +673,7 @@ fn build_robot(
     if !m0.is_floating() {
         return Err(scene_error(name, "needs a floating base"));
     }
-    check_state(m0, &sr.q, Some(&sr.v), None)
-        .map_err(|e| scene_error(name, format!("initial state: {e}")))?;
+    check_initial_state(sr)?;
     if m0.geometries.len() >= 1 << 32 {
         return Err(scene_error(name, "too many collision shapes"));
     }
@@ -940,9 +905,7 @@ impl PhysicsBackend for RapierBackend {
             .robots
             .get_mut(r)
             .ok_or(BackendError::UnknownRobot(r))?;
-        check_finite(&robot.name, "q", q)?;
-        check_finite(&robot.name, "v", v)?;
-        check_state(&robot.model, q, Some(v), None)?;
+        check_set_state(&robot.name, &robot.model, q, v)?;
         robot.q.copy_from_slice(q);
         robot.v.copy_from_slice(v);
         // Unit quaternion exactly (check_state allows 1e-6).
@@ -1020,14 +983,7 @@ impl PhysicsBackend for RapierBackend {
             .robots
             .get_mut(r)
             .ok_or(BackendError::UnknownRobot(r))?;
-        if tau.len() != robot.tau.len() {
-            return Err(BackendError::Core(CoreError::DimensionMismatch {
-                what: "joint torques",
-                expected: robot.tau.len(),
-                got: tau.len(),
-            }));
-        }
-        check_finite(&robot.name, "tau", tau)?;
+        check_joint_torques(&robot.name, robot.tau.len(), tau)?;
         robot.tau.copy_from_slice(tau);
         Ok(())
     }
@@ -1037,17 +993,13 @@ impl PhysicsBackend for RapierBackend {
             .robots
             .get_mut(r)
             .ok_or(BackendError::UnknownRobot(r))?;
-        check_finite(&robot.name, "base wrench", wrench.to_vector().as_slice())?;
+        check_base_wrench(&robot.name, wrench)?;
         robot.wrench = *wrench;
         Ok(())
     }
 
     fn step(&mut self, dt: f64) -> Result<StepStats, BackendError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(BackendError::Scene(format!(
-                "dt must be positive, got {dt}"
-            )));
-        }
+        check_dt(dt)?;
         for (r, (q, v)) in self.robots.iter().zip(self.saved.iter_mut()) {
             q.copy_from_slice(&r.q);
             v.copy_from_slice(&r.v);
