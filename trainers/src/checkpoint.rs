@@ -509,11 +509,11 @@ fn read_meta(bytes: &[u8]) -> Result<(SafeTensors<'_>, Meta), CheckpointError> {
 
 /// An env that only reports the sizes a checkpoint was made for: enough to rebuild its
 /// trainer without the physics (it is never stepped).
-struct ShapeOnly(EnvDims);
+pub(crate) struct ShapeOnly(pub(crate) EnvDims);
 
 #[derive(Debug, thiserror::Error)]
 #[error("a checkpoint's shape-only env cannot be stepped")]
-struct NotAnEnv;
+pub(crate) struct NotAnEnv;
 
 impl MultiAgentVecEnv for ShapeOnly {
     type Error = NotAnEnv;
@@ -586,7 +586,7 @@ pub fn read_policies(
 pub fn read_policies_bytes(
     bytes: &[u8],
 ) -> Result<(Vec<cojump_core::policy::MlpPolicy>, serde_json::Value)> {
-    let meta = read_meta(bytes)?.1;
+    let (st, meta) = read_meta(bytes)?;
     if meta.dims.num_agents() == 0
         || meta.dims.num_agents() > crate::trainer::MAX_AGENTS
         || meta.dims.action_dims.len() != meta.dims.num_agents()
@@ -601,7 +601,6 @@ pub fn read_policies_bytes(
     // The metadata is not covered by the tensor checksum: before building anything, its
     // network sizes must match the tensors actually in the file (which bounds them by the
     // file's size), and the rollout buffers of a one-env trainer must be modest.
-    let (st, _) = read_meta(bytes)?;
     let d = &meta.dims;
     let count = |sizes: &[usize]| -> u128 {
         sizes

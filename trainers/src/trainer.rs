@@ -1031,52 +1031,13 @@ mod tests {
     use super::*;
 
     /// Sizes only: the loss test never steps it.
-    struct Dims;
-
-    impl MultiAgentVecEnv for Dims {
-        type Error = std::io::Error;
-        fn num_envs(&self) -> usize {
-            16
-        }
-        fn num_agents(&self) -> usize {
-            2
-        }
-        fn obs_dim(&self, _: usize) -> usize {
-            4
-        }
-        fn state_dim(&self) -> usize {
-            6
-        }
-        fn action_dim(&self, a: usize) -> usize {
-            2 + a
-        }
-        fn reset(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-        fn step(&mut self, _: &[&[f32]]) -> std::io::Result<()> {
-            Ok(())
-        }
-        fn obs(&self, _: usize) -> &[f32] {
-            &[]
-        }
-        fn state(&self) -> &[f32] {
-            &[]
-        }
-        fn rewards(&self, _: usize) -> &[f64] {
-            &[]
-        }
-        fn terminated(&self) -> &[bool] {
-            &[]
-        }
-        fn truncated(&self) -> &[bool] {
-            &[]
-        }
-        fn final_obs(&self, _: usize, _: usize) -> Option<&[f32]> {
-            None
-        }
-        fn final_state(&self, _: usize) -> Option<&[f32]> {
-            None
-        }
+    fn dims() -> crate::checkpoint::ShapeOnly {
+        crate::checkpoint::ShapeOnly(EnvDims {
+            num_envs: 16,
+            obs_dims: vec![4, 4],
+            action_dims: vec![2, 3],
+            state_dim: 6,
+        })
     }
 
     fn u(rng: &mut Pcg64Mcg) -> f32 {
@@ -1102,7 +1063,7 @@ mod tests {
                     initial_log_std: -0.3,
                     ..PpoConfig::default()
                 };
-                let mut t = Trainer::new(cfg.clone(), &Dims).unwrap();
+                let mut t = Trainer::new(cfg.clone(), &dims()).unwrap();
                 let mut rng = Pcg64Mcg::new(17);
                 let total = 4 * 16;
                 for v in t.state.iter_mut() {
