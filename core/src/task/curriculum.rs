@@ -432,6 +432,146 @@ impl Progress {
     }
 }
 
+/// What a phased curriculum's settings say about its stages; [`PhasedCurriculum`] writes the
+/// rest of [`Curriculum`] (progress, gating, transitions, descriptions) once for all five.
+///
+/// Hooks take the stage to show: the current one when enabled, the last one when disabled.
+pub trait CurriculumStages {
+    /// Short name, also the settings key ([`Curriculum::name`]).
+    const NAME: &'static str;
+    /// Checks the settings (the inherent `validate` of each settings type).
+    fn check(&self) -> Result<()>;
+    /// Switched on.
+    fn is_enabled(&self) -> bool;
+    /// Number of stages, the initial one included.
+    fn stages(&self) -> usize;
+    /// When phases advance.
+    fn schedule(&self) -> &PhaseSchedule;
+    /// An absolute threshold `(counter, count from the curriculum's start)` for leaving
+    /// `stage`, in place of [`schedule`](Self::schedule); only gravity's paper clock has one.
+    fn threshold(&self, _stage: usize) -> Option<(Counter, u64)> {
+        None
+    }
+    /// What advances it out of `stage` ([`Curriculum::clock`]).
+    fn clock_at(&self, _stage: usize) -> String {
+        self.schedule().describe()
+    }
+    /// The change from `stage` to `stage + 1`, for the transition's description.
+    fn change(&self, stage: usize) -> String;
+    /// Writes the parameters it owns at `stage`.
+    fn apply_at(&self, stage: usize, params: &mut TaskParams);
+    /// Its values at `stage`, for [`Curriculum::describe`].
+    fn show(&self, stage: usize) -> String;
+}
+
+/// The part of [`CurriculumStages`] every settings type writes alike: its name, its
+/// inherent `validate`, its `enabled` and `schedule` fields.
+macro_rules! common_stages {
+    ($name:literal) => {
+        const NAME: &'static str = $name;
+        fn check(&self) -> Result<()> {
+            self.validate()
+        }
+        fn is_enabled(&self) -> bool {
+            self.enabled
+        }
+        fn schedule(&self) -> &PhaseSchedule {
+            &self.schedule
+        }
+    };
+}
+
+/// A curriculum made of its settings and its progress through their stages: the five
+/// curricula are this with their settings ([`GravityCurriculum`] is
+/// `PhasedCurriculum<GravitySettings>`, …).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct PhasedCurriculum<S> {
+    settings: S,
+    progress: Progress,
+}
+
+impl<S: CurriculumStages> PhasedCurriculum<S> {
+    /// Validates the settings; started at zero statistics.
+    pub fn new(settings: S) -> Result<Self> {
+        settings.check()?;
+        Ok(Self {
+            settings,
+            progress: Progress::started_at_zero(),
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &S {
+        &self.settings
+    }
+
+    /// The stage whose values apply: the current one, the last one when disabled.
+    fn applied_stage(&self) -> usize {
+        if self.settings.is_enabled() {
+            self.progress.stage
+        } else {
+            self.settings.stages() - 1
+        }
+    }
+}
+
+impl<S: CurriculumStages> Curriculum for PhasedCurriculum<S> {
+    fn clock(&self) -> String {
+        self.settings.clock_at(self.progress.stage)
+    }
+    fn last_block_rate(&self) -> Option<f64> {
+        self.progress.last_block_rate
+    }
+    fn name(&self) -> &'static str {
+        S::NAME
+    }
+    fn enabled(&self) -> bool {
+        self.settings.is_enabled()
+    }
+    fn stage(&self) -> usize {
+        self.progress.stage
+    }
+    fn num_stages(&self) -> usize {
+        self.settings.stages()
+    }
+    fn is_started(&self) -> bool {
+        self.progress.origin.is_some()
+    }
+    fn start(&mut self, at: &TrainingStats) {
+        self.progress.start(at);
+    }
+    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
+        let s = &self.settings;
+        let origin = self.progress.origin?;
+        let stage = self.progress.stage;
+        let last = s.stages() - 1;
+        if !s.is_enabled() || stage >= last {
+            return None;
+        }
+        let due = match s.threshold(stage) {
+            // Thresholds count from the start, not from the previous step: the paper gives
+            // them as absolute timesteps.
+            Some((counter, need)) => {
+                stats.count(counter).saturating_sub(origin.count(counter)) >= need
+            }
+            None => self.progress.phase_due(s.schedule(), last, stats),
+        };
+        if !due {
+            return None;
+        }
+        let change = s.change(stage);
+        Some(self.progress.advance(S::NAME, stats, change))
+    }
+    fn apply(&self, params: &mut TaskParams) {
+        self.settings.apply_at(self.applied_stage(), params);
+    }
+    fn describe(&self) -> String {
+        describe_line(self, self.settings.show(self.applied_stage()))
+    }
+}
+
 /// Number of `step`-sized phases from `start` to `end` (the last may be shorter).
 fn phases_between(start: f64, end: f64, step: f64) -> usize {
     if end <= start {
@@ -579,50 +719,31 @@ impl GravitySettings {
 }
 
 /// The gravity curriculum: owns [`TaskParams::gravity`].
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-pub struct GravityCurriculum {
-    settings: GravitySettings,
-    progress: Progress,
-}
+pub type GravityCurriculum = PhasedCurriculum<GravitySettings>;
 
 impl GravityCurriculum {
-    /// Validates the settings; started at zero statistics.
-    pub fn new(settings: GravitySettings) -> Result<Self> {
-        settings.validate()?;
-        Ok(Self {
-            settings,
-            progress: Progress::started_at_zero(),
-        })
-    }
-
-    /// Its settings.
-    pub fn settings(&self) -> &GravitySettings {
-        &self.settings
-    }
-
     /// Gravity magnitude now, m/s².
     pub fn gravity(&self) -> f64 {
-        let v = &self.settings.values;
-        if self.settings.enabled {
-            v[self.progress.stage]
-        } else {
-            v[v.len() - 1]
-        }
+        self.settings.values[self.applied_stage()]
     }
 }
 
-impl Curriculum for GravityCurriculum {
-    fn clock(&self) -> String {
-        let s = &self.settings;
-        match s.clock {
-            GravityClock::Schedule => s.schedule.describe(),
+impl CurriculumStages for GravitySettings {
+    common_stages!("gravity");
+    fn stages(&self) -> usize {
+        self.values.len()
+    }
+    fn threshold(&self, stage: usize) -> Option<(Counter, u64)> {
+        (self.clock == GravityClock::Thresholds).then(|| (self.counter, self.thresholds[stage]))
+    }
+    fn clock_at(&self, stage: usize) -> String {
+        match self.clock {
+            GravityClock::Schedule => self.schedule.describe(),
             GravityClock::Thresholds => {
                 let what = PhaseSchedule {
-                    counter: s.counter,
+                    counter: self.counter,
                     first: 0,
-                    every: s.thresholds.get(self.progress.stage).copied().unwrap_or(0),
+                    every: self.thresholds.get(stage).copied().unwrap_or(0),
                     min_success_rate: 0.0,
                 }
                 .describe();
@@ -630,58 +751,15 @@ impl Curriculum for GravityCurriculum {
             }
         }
     }
-    fn last_block_rate(&self) -> Option<f64> {
-        self.progress.last_block_rate
+    fn change(&self, stage: usize) -> String {
+        let v = &self.values;
+        format!("{:.2} → {:.2} m/s²", v[stage], v[stage + 1])
     }
-    fn name(&self) -> &'static str {
-        "gravity"
+    fn apply_at(&self, stage: usize, params: &mut TaskParams) {
+        params.gravity = self.values[stage];
     }
-    fn enabled(&self) -> bool {
-        self.settings.enabled
-    }
-    fn stage(&self) -> usize {
-        self.progress.stage
-    }
-    fn num_stages(&self) -> usize {
-        self.settings.values.len()
-    }
-    fn is_started(&self) -> bool {
-        self.progress.origin.is_some()
-    }
-    fn start(&mut self, at: &TrainingStats) {
-        self.progress.start(at);
-    }
-    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
-        let origin = self.progress.origin?;
-        let s = &self.settings;
-        let stage = self.progress.stage;
-        if !s.enabled || stage + 1 >= s.values.len() {
-            return None;
-        }
-        if s.clock == GravityClock::Schedule {
-            let last = s.values.len() - 1;
-            if !self.progress.phase_due(&s.schedule, last, stats) {
-                return None;
-            }
-            let change = format!("{:.2} → {:.2} m/s²", s.values[stage], s.values[stage + 1]);
-            return Some(self.progress.advance(self.name(), stats, change));
-        }
-        // Thresholds count from the start, not from the previous step: the paper gives them as
-        // absolute timesteps.
-        let done = stats
-            .count(s.counter)
-            .saturating_sub(origin.count(s.counter));
-        if done < s.thresholds[stage] {
-            return None;
-        }
-        let change = format!("{:.2} → {:.2} m/s²", s.values[stage], s.values[stage + 1]);
-        Some(self.progress.advance(self.name(), stats, change))
-    }
-    fn apply(&self, params: &mut TaskParams) {
-        params.gravity = self.gravity();
-    }
-    fn describe(&self) -> String {
-        describe_line(self, format!("{:.2} m/s²", self.gravity()))
+    fn show(&self, stage: usize) -> String {
+        format!("{:.2} m/s²", self.values[stage])
     }
 }
 
@@ -800,6 +878,22 @@ impl TargetSettings {
         phases_between(0.0, self.yaw_max_deg, self.yaw_step_deg)
     }
 
+    /// (yaw range max, rad; height range max, m) at `stage`: yaw phases first, then height.
+    fn ranges_at(&self, stage: usize) -> (f64, f64) {
+        let (ny, nh) = (self.yaw_phases(), self.height_phases());
+        let yaw_deg = stepped(0.0, self.yaw_max_deg, self.yaw_step_deg, stage.min(ny), ny);
+        // deg / 180 first: 90° gives exactly 0.5 · π = FRAC_PI_2.
+        let yaw = yaw_deg / 180.0 * PI;
+        let height = stepped(
+            self.initial_height,
+            self.height_max,
+            self.height_step,
+            stage.saturating_sub(ny),
+            nh,
+        );
+        (yaw, height)
+    }
+
     fn height_phases(&self) -> usize {
         phases_between(self.initial_height, self.height_max, self.height_step)
     }
@@ -807,115 +901,41 @@ impl TargetSettings {
 
 /// The target curriculum: owns [`TaskParams::target_yaw_max`],
 /// [`TaskParams::target_height_min`] and [`TaskParams::target_height_max`].
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-pub struct TargetCurriculum {
-    settings: TargetSettings,
-    progress: Progress,
-}
+pub type TargetCurriculum = PhasedCurriculum<TargetSettings>;
 
 impl TargetCurriculum {
-    /// Validates the settings; started at zero statistics.
-    pub fn new(settings: TargetSettings) -> Result<Self> {
-        settings.validate()?;
-        Ok(Self {
-            settings,
-            progress: Progress::started_at_zero(),
-        })
-    }
-
-    /// Its settings.
-    pub fn settings(&self) -> &TargetSettings {
-        &self.settings
-    }
-
-    /// (yaw range max, rad; height range max, m) at `stage`: yaw phases first, then height.
-    fn ranges_at(&self, stage: usize) -> (f64, f64) {
-        let s = &self.settings;
-        let (ny, nh) = (s.yaw_phases(), s.height_phases());
-        let yaw_deg = stepped(0.0, s.yaw_max_deg, s.yaw_step_deg, stage.min(ny), ny);
-        // deg / 180 first: 90° gives exactly 0.5 · π = FRAC_PI_2.
-        let yaw = yaw_deg / 180.0 * PI;
-        let height = stepped(
-            s.initial_height,
-            s.height_max,
-            s.height_step,
-            stage.saturating_sub(ny),
-            nh,
-        );
-        (yaw, height)
-    }
-
     /// (yaw range max, rad; height range max, m) now.
     pub fn ranges(&self) -> (f64, f64) {
-        if self.settings.enabled {
-            self.ranges_at(self.progress.stage)
-        } else {
-            self.ranges_at(self.num_stages() - 1)
-        }
+        self.settings.ranges_at(self.applied_stage())
     }
 }
 
-impl Curriculum for TargetCurriculum {
-    fn clock(&self) -> String {
-        self.settings.schedule.describe()
+impl CurriculumStages for TargetSettings {
+    common_stages!("target");
+    fn stages(&self) -> usize {
+        1 + self.yaw_phases() + self.height_phases()
     }
-    fn last_block_rate(&self) -> Option<f64> {
-        self.progress.last_block_rate
-    }
-    fn name(&self) -> &'static str {
-        "target"
-    }
-    fn enabled(&self) -> bool {
-        self.settings.enabled
-    }
-    fn stage(&self) -> usize {
-        self.progress.stage
-    }
-    fn num_stages(&self) -> usize {
-        1 + self.settings.yaw_phases() + self.settings.height_phases()
-    }
-    fn is_started(&self) -> bool {
-        self.progress.origin.is_some()
-    }
-    fn start(&mut self, at: &TrainingStats) {
-        self.progress.start(at);
-    }
-    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
-        let last = self.num_stages() - 1;
-        if !self.settings.enabled
-            || !self
-                .progress
-                .phase_due(&self.settings.schedule, last, stats)
-        {
-            return None;
-        }
-        let stage = self.progress.stage;
+    fn change(&self, stage: usize) -> String {
         let (y0, h0) = self.ranges_at(stage);
         let (y1, h1) = self.ranges_at(stage + 1);
-        let change = if y1 != y0 {
+        if y1 != y0 {
             format!("yaw max {:.0}° → {:.0}°", y0 * DEG, y1 * DEG)
         } else {
             format!("height max {h0:.2} → {h1:.2} m")
-        };
-        Some(self.progress.advance(self.name(), stats, change))
+        }
     }
-    fn apply(&self, params: &mut TaskParams) {
-        let (yaw, height) = self.ranges();
+    fn apply_at(&self, stage: usize, params: &mut TaskParams) {
+        let (yaw, height) = self.ranges_at(stage);
         params.target_yaw_max = yaw;
-        params.target_height_min = self.settings.initial_height;
+        params.target_height_min = self.initial_height;
         params.target_height_max = height;
     }
-    fn describe(&self) -> String {
-        let (yaw, height) = self.ranges();
-        describe_line(
-            self,
-            format!(
-                "yaw ≤ {:.0}°, h ∈ [{:.2}, {height:.2}] m",
-                yaw * DEG,
-                self.settings.initial_height
-            ),
+    fn show(&self, stage: usize) -> String {
+        let (yaw, height) = self.ranges_at(stage);
+        format!(
+            "yaw ≤ {:.0}°, h ∈ [{:.2}, {height:.2}] m",
+            yaw * DEG,
+            self.initial_height
         )
     }
 }
@@ -971,86 +991,41 @@ impl InitializationSettings {
 
 /// The initialization curriculum: owns [`TaskParams::init_height`] and
 /// [`TaskParams::init_orientation`].
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-pub struct InitializationCurriculum {
-    settings: InitializationSettings,
-    progress: Progress,
-}
+pub type InitializationCurriculum = PhasedCurriculum<InitializationSettings>;
 
 impl InitializationCurriculum {
-    /// Validates the settings; started at zero statistics.
-    pub fn new(settings: InitializationSettings) -> Result<Self> {
-        settings.validate()?;
-        Ok(Self {
-            settings,
-            progress: Progress::started_at_zero(),
-        })
-    }
-
-    /// Its settings.
-    pub fn settings(&self) -> &InitializationSettings {
-        &self.settings
-    }
-
     /// (initial height, m; orientation interpolation, 0 upright … 1 prone) now.
     pub fn pose(&self) -> (f64, f64) {
-        let s = &self.settings;
-        let k = if s.enabled {
-            self.progress.stage
-        } else {
-            s.phases
-        };
-        let t = k as f64 / s.phases as f64;
-        (lerp(s.height_start, s.height_end, t), t)
+        self.settings.pose_at(self.applied_stage())
     }
 }
 
-impl Curriculum for InitializationCurriculum {
-    fn clock(&self) -> String {
-        self.settings.schedule.describe()
+impl InitializationSettings {
+    /// (initial height, m; orientation interpolation) after `k` phases.
+    fn pose_at(&self, k: usize) -> (f64, f64) {
+        let t = k as f64 / self.phases as f64;
+        (lerp(self.height_start, self.height_end, t), t)
     }
-    fn last_block_rate(&self) -> Option<f64> {
-        self.progress.last_block_rate
+}
+
+impl CurriculumStages for InitializationSettings {
+    common_stages!("initialization");
+    fn stages(&self) -> usize {
+        self.phases + 1
     }
-    fn name(&self) -> &'static str {
-        "initialization"
+    fn change(&self, stage: usize) -> String {
+        let (h0, o0) = self.pose_at(stage);
+        let (h1, t1) = self.pose_at(stage + 1);
+        format!("height {h0:.3} → {h1:.3} m, orientation {o0:.3} → {t1:.3}")
     }
-    fn enabled(&self) -> bool {
-        self.settings.enabled
-    }
-    fn stage(&self) -> usize {
-        self.progress.stage
-    }
-    fn num_stages(&self) -> usize {
-        self.settings.phases + 1
-    }
-    fn is_started(&self) -> bool {
-        self.progress.origin.is_some()
-    }
-    fn start(&mut self, at: &TrainingStats) {
-        self.progress.start(at);
-    }
-    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
-        let s = &self.settings;
-        if !s.enabled || !self.progress.phase_due(&s.schedule, s.phases, stats) {
-            return None;
-        }
-        let (h0, o0) = self.pose();
-        let t1 = (self.progress.stage + 1) as f64 / s.phases as f64;
-        let h1 = lerp(s.height_start, s.height_end, t1);
-        let change = format!("height {h0:.3} → {h1:.3} m, orientation {o0:.3} → {t1:.3}");
-        Some(self.progress.advance(self.name(), stats, change))
-    }
-    fn apply(&self, params: &mut TaskParams) {
-        let (h, o) = self.pose();
+    fn apply_at(&self, stage: usize, params: &mut TaskParams) {
+        let (h, o) = self.pose_at(stage);
         params.init_height = h;
         params.init_orientation = o;
     }
-    fn describe(&self) -> String {
-        let (h, o) = self.pose();
-        describe_line(self, format!("h₀ {h:.3} m, prone {:.0}%", o * 100.0))
+    fn show(&self, stage: usize) -> String {
+        let (h, o) = self.pose_at(stage);
+        format!("h₀ {h:.3} m, prone {:.0}%", o * 100.0)
     }
 }
 
@@ -1114,91 +1089,43 @@ impl DelaySettings {
 /// The delay curriculum: owns [`TaskParams::settling_delay_min`] and
 /// [`TaskParams::settling_delay_max`]; the environment samples the delay and clamps actions to
 /// zero meanwhile.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-pub struct DelayCurriculum {
-    settings: DelaySettings,
-    progress: Progress,
-}
+pub type DelayCurriculum = PhasedCurriculum<DelaySettings>;
 
 impl DelayCurriculum {
-    /// Validates the settings; started at zero statistics.
-    pub fn new(settings: DelaySettings) -> Result<Self> {
-        settings.validate()?;
-        Ok(Self {
-            settings,
-            progress: Progress::started_at_zero(),
-        })
-    }
-
-    /// Its settings.
-    pub fn settings(&self) -> &DelaySettings {
-        &self.settings
-    }
-
-    fn range_at(&self, k: usize) -> (f64, f64) {
-        let s = &self.settings;
-        if k >= s.phases {
-            return (s.final_min, s.final_max);
-        }
-        let t = k as f64 / s.phases as f64;
-        (t * s.final_min, t * s.final_max)
-    }
-
     /// The delay range now, s.
     pub fn range(&self) -> (f64, f64) {
-        if self.settings.enabled {
-            self.range_at(self.progress.stage)
-        } else {
-            self.range_at(self.settings.phases)
-        }
+        self.settings.range_at(self.applied_stage())
     }
 }
 
-impl Curriculum for DelayCurriculum {
-    fn clock(&self) -> String {
-        self.settings.schedule.describe()
-    }
-    fn last_block_rate(&self) -> Option<f64> {
-        self.progress.last_block_rate
-    }
-    fn name(&self) -> &'static str {
-        "delay"
-    }
-    fn enabled(&self) -> bool {
-        self.settings.enabled
-    }
-    fn stage(&self) -> usize {
-        self.progress.stage
-    }
-    fn num_stages(&self) -> usize {
-        self.settings.phases + 1
-    }
-    fn is_started(&self) -> bool {
-        self.progress.origin.is_some()
-    }
-    fn start(&mut self, at: &TrainingStats) {
-        self.progress.start(at);
-    }
-    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
-        let s = &self.settings;
-        if !s.enabled || !self.progress.phase_due(&s.schedule, s.phases, stats) {
-            return None;
+impl DelaySettings {
+    fn range_at(&self, k: usize) -> (f64, f64) {
+        if k >= self.phases {
+            return (self.final_min, self.final_max);
         }
-        let (a0, b0) = self.range();
-        let (a1, b1) = self.range_at(self.progress.stage + 1);
-        let change = format!("delay [{a0:.2}, {b0:.2}] → [{a1:.2}, {b1:.2}] s");
-        Some(self.progress.advance(self.name(), stats, change))
+        let t = k as f64 / self.phases as f64;
+        (t * self.final_min, t * self.final_max)
     }
-    fn apply(&self, params: &mut TaskParams) {
-        let (a, b) = self.range();
+}
+
+impl CurriculumStages for DelaySettings {
+    common_stages!("delay");
+    fn stages(&self) -> usize {
+        self.phases + 1
+    }
+    fn change(&self, stage: usize) -> String {
+        let (a0, b0) = self.range_at(stage);
+        let (a1, b1) = self.range_at(stage + 1);
+        format!("delay [{a0:.2}, {b0:.2}] → [{a1:.2}, {b1:.2}] s")
+    }
+    fn apply_at(&self, stage: usize, params: &mut TaskParams) {
+        let (a, b) = self.range_at(stage);
         params.settling_delay_min = a;
         params.settling_delay_max = b;
     }
-    fn describe(&self) -> String {
-        let (a, b) = self.range();
-        describe_line(self, format!("delay [{a:.2}, {b:.2}] s"))
+    fn show(&self, stage: usize) -> String {
+        let (a, b) = self.range_at(stage);
+        format!("delay [{a:.2}, {b:.2}] s")
     }
 }
 
@@ -1246,87 +1173,36 @@ impl FlipSettings {
     fn phases(&self) -> usize {
         phases_between(0.0, self.initial_torque, self.step)
     }
+
+    fn torque_at(&self, k: usize) -> f64 {
+        stepped(self.initial_torque, 0.0, self.step, k, self.phases())
+    }
 }
 
 /// The flip torque-assist curriculum: owns [`TaskParams::flip_torque`].
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-pub struct FlipCurriculum {
-    settings: FlipSettings,
-    progress: Progress,
-}
+pub type FlipCurriculum = PhasedCurriculum<FlipSettings>;
 
 impl FlipCurriculum {
-    /// Validates the settings; started at zero statistics.
-    pub fn new(settings: FlipSettings) -> Result<Self> {
-        settings.validate()?;
-        Ok(Self {
-            settings,
-            progress: Progress::started_at_zero(),
-        })
-    }
-
-    /// Its settings.
-    pub fn settings(&self) -> &FlipSettings {
-        &self.settings
-    }
-
-    fn torque_at(&self, k: usize) -> f64 {
-        let s = &self.settings;
-        stepped(s.initial_torque, 0.0, s.step, k, s.phases())
-    }
-
-    /// Assist torque now, N·m.
+    /// Assist torque now, N·m (0 when disabled: the last stage's).
     pub fn torque(&self) -> f64 {
-        if self.settings.enabled {
-            self.torque_at(self.progress.stage)
-        } else {
-            0.0
-        }
+        self.settings.torque_at(self.applied_stage())
     }
 }
 
-impl Curriculum for FlipCurriculum {
-    fn clock(&self) -> String {
-        self.settings.schedule.describe()
+impl CurriculumStages for FlipSettings {
+    common_stages!("flip");
+    fn stages(&self) -> usize {
+        self.phases() + 1
     }
-    fn last_block_rate(&self) -> Option<f64> {
-        self.progress.last_block_rate
+    fn change(&self, stage: usize) -> String {
+        let (t0, t1) = (self.torque_at(stage), self.torque_at(stage + 1));
+        format!("flip torque {t0:.1} → {t1:.1} N·m")
     }
-    fn name(&self) -> &'static str {
-        "flip"
+    fn apply_at(&self, stage: usize, params: &mut TaskParams) {
+        params.flip_torque = self.torque_at(stage);
     }
-    fn enabled(&self) -> bool {
-        self.settings.enabled
-    }
-    fn stage(&self) -> usize {
-        self.progress.stage
-    }
-    fn num_stages(&self) -> usize {
-        self.settings.phases() + 1
-    }
-    fn is_started(&self) -> bool {
-        self.progress.origin.is_some()
-    }
-    fn start(&mut self, at: &TrainingStats) {
-        self.progress.start(at);
-    }
-    fn update(&mut self, stats: &TrainingStats) -> Option<Transition> {
-        let s = &self.settings;
-        if !s.enabled || !self.progress.phase_due(&s.schedule, s.phases(), stats) {
-            return None;
-        }
-        let t0 = self.torque();
-        let t1 = self.torque_at(self.progress.stage + 1);
-        let change = format!("flip torque {t0:.1} → {t1:.1} N·m");
-        Some(self.progress.advance(self.name(), stats, change))
-    }
-    fn apply(&self, params: &mut TaskParams) {
-        params.flip_torque = self.torque();
-    }
-    fn describe(&self) -> String {
-        describe_line(self, format!("{:.1} N·m", self.torque()))
+    fn show(&self, stage: usize) -> String {
+        format!("{:.1} N·m", self.torque_at(stage))
     }
 }
 
