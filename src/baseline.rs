@@ -45,19 +45,20 @@ use std::collections::VecDeque;
 use cojump_core::actuator::PdController;
 use cojump_core::backend::{BackendError, PhysicsBackend};
 use cojump_core::legs::LegMap;
-use cojump_core::randomization::EpisodeRng;
-use cojump_core::scenes::{default_stance, standing};
 use cojump_core::spatial::{quaternion_xyzw_to_matrix, Vec3};
 use cojump_core::task::env::RobotSettings;
 use cojump_core::task::observation::{
     heading, projected_gravity, robot_observation, roll_pitch_yaw, wrap_angle, Ballistic, Command,
-    ObsLayout, TargetObject, ACTION_DIM, OBS_DIM,
+    ObsLayout, TargetObject, OBS_DIM,
 };
 use cojump_core::task::phase::feet_in_contact;
 use cojump_core::Model;
 use cojump_native::NativeBackend;
+
+use crate::solo::{
+    start_episode, EnvOutputs, EpisodeSink, SingleRobotEnv, SingleRobotError, SoloVecEnv, Standing,
+};
 use cojump_trainers::MultiAgentVecEnv;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Which single-robot framework.
@@ -305,7 +306,8 @@ struct Cmd {
     pad: TargetObject,
 }
 
-struct One {
+/// One baseline env.
+pub struct BaselineEnv {
     backend: NativeBackend,
     q0: Vec<f64>,
     pd: PdController,
@@ -313,18 +315,12 @@ struct One {
     target: Vec<f64>,
     action: [f64; 12],
     q_prev: [f64; 12],
-    obs: [f32; OBS_DIM],
-    final_obs: Option<[f32; OBS_DIM]>,
     steps: u64,
     episode: u64,
     cmd: Cmd,
     js: JumpState,
     air_time: [f64; 4],
     last_contact: [bool; 4],
-    reward: f64,
-    terminated: bool,
-    truncated: bool,
-    ended: Option<EpisodeEnd>,
 }
 
 /// The robot-level constants every env reads.
@@ -347,51 +343,31 @@ impl Consts {
     }
 }
 
-struct Ctx<'a> {
-    k: &'a Consts,
-    s: &'a BaselineSettings,
-    stage: usize,
-    seed: u64,
-}
-
 /// Why a baseline env failed.
-#[derive(Debug, thiserror::Error)]
-pub enum BaselineError {
-    /// The physics refused.
-    #[error(transparent)]
-    Backend(#[from] BackendError),
-    /// The robot or settings are unusable.
-    #[error("{0}")]
-    Setup(String),
-    /// An action batch of the wrong size or with a non-finite value.
-    #[error("actions: {0}")]
-    Action(String),
-}
+pub type BaselineError = SingleRobotError;
 
 /// `N` solo envs of one robot trained with one baseline's rewards (see the [module
-/// docs](self)); a single-agent [`MultiAgentVecEnv`].
-pub struct BaselineJump {
+/// docs](self)); a single-agent [`MultiAgentVecEnv`](cojump_trainers::MultiAgentVecEnv).
+pub type BaselineJump = SoloVecEnv<BaselineEnv>;
+
+/// A baseline's robot-level constants, settings, curriculum stage and finished episodes,
+/// shared by its envs.
+pub struct Baseline {
     model: Model,
     k: Consts,
-    settings: BaselineSettings,
+    s: BaselineSettings,
     seed: u64,
     stage: usize,
     window: VecDeque<bool>,
-    envs: Vec<One>,
-    pool: rayon::ThreadPool,
-    obs: Vec<f32>,
-    rewards: Vec<f64>,
-    terminated: Vec<bool>,
-    truncated: Vec<bool>,
     ended: Vec<EpisodeEnd>,
 }
 
 impl std::fmt::Debug for BaselineJump {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("BaselineJump")
-            .field("robot", &self.model.name)
-            .field("method", &self.settings.method)
-            .field("envs", &self.envs.len())
+            .field("robot", &self.task.model.name)
+            .field("method", &self.task.s.method)
+            .field("envs", &self.num_envs())
             .finish_non_exhaustive()
     }
 }
@@ -425,139 +401,111 @@ impl BaselineJump {
             ));
         }
         settings.validate().map_err(BaselineError::Setup)?;
-        let map = LegMap::new(&model).map_err(|e| BaselineError::Setup(e.to_string()))?;
-        let stance = default_stance(&model.name);
-        let mut scene =
-            standing(model.clone(), &stance).map_err(|e| BaselineError::Setup(e.to_string()))?;
-        scene.gravity = Vec3::new(0.0, 0.0, -settings.gravity);
-        let q0 = scene.robots[0].q.clone();
-        let v0 = model.joints[model.first_joint_index()].idx_v;
-        let mut target = vec![0.0; 12];
-        for s in 0..12 {
-            target[map.idx_v[s] - v0] = stance[s];
-        }
+        let st = Standing::new(&model, settings.gravity, robot.kp, robot.kd)?;
         let limits: [(f64, f64); 12] = core::array::from_fn(|s| {
-            let l = &model.joints[map.joints[s]].limits;
+            let l = &model.joints[st.map.joints[s]].limits;
             (l.lower, l.upper)
         });
-        let pd = PdController::new(&model, robot.kp, robot.kd, &target)
-            .map_err(|e| BaselineError::Setup(e.to_string()))?;
         let idle = Cmd {
             jump: false,
             xy: [0.0; 2],
-            apex: q0[2],
+            apex: st.q0[2],
             yaw: 0.0,
             obs: Command {
                 velocity_xy: [0.0; 2],
                 yaw: 0.0,
-                height: q0[2],
+                height: st.q0[2],
             },
             pad: no_target(),
         };
         let mut envs = Vec::with_capacity(num_envs);
         for _ in 0..num_envs {
-            envs.push(One {
-                backend: NativeBackend::new(&scene)?,
-                q0: q0.clone(),
-                pd: pd.clone(),
+            envs.push(BaselineEnv {
+                backend: NativeBackend::new(&st.scene)?,
+                q0: st.q0.clone(),
+                pd: st.pd.clone(),
                 tau: vec![0.0; 12],
-                target: target.clone(),
+                target: st.target.clone(),
                 action: [0.0; 12],
                 q_prev: [0.0; 12],
-                obs: [0.0; OBS_DIM],
-                final_obs: None,
                 steps: 0,
                 episode: 0,
                 cmd: idle,
                 js: JumpState::default(),
                 air_time: [0.0; 4],
                 last_contact: [true; 4],
-                reward: 0.0,
-                terminated: false,
-                truncated: false,
-                ended: None,
             });
         }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| BaselineError::Setup(e.to_string()))?;
-        Ok(BaselineJump {
+        let task = Baseline {
             k: Consts {
-                stand: q0[2],
+                stand: st.q0[2],
                 weight: model.mass() * settings.gravity,
-                map,
-                stance,
+                map: st.map,
+                stance: st.stance,
                 limits,
-                v0,
+                v0: st.v0,
                 robot,
                 substeps,
                 dt,
                 action_clip,
             },
             model,
-            settings,
+            s: settings,
             seed,
             stage: 0,
             window: VecDeque::new(),
-            envs,
-            pool,
-            obs: vec![0.0; num_envs * OBS_DIM],
-            rewards: vec![0.0; num_envs],
-            terminated: vec![false; num_envs],
-            truncated: vec![false; num_envs],
             ended: Vec::new(),
-        })
+        };
+        SoloVecEnv::from_parts(task, envs, threads).map_err(|e| BaselineError::Setup(e.to_string()))
     }
 
     /// The episodes finished since the last call.
     pub fn take_ended(&mut self) -> Vec<EpisodeEnd> {
-        std::mem::take(&mut self.ended)
+        std::mem::take(&mut self.task.ended)
     }
 
     /// Base height standing, m.
     pub fn stand_height(&self) -> f64 {
-        self.k.stand
+        self.task.k.stand
     }
 
     /// Curriculum stage: 0 = in-place jumps, 1 = forward/diagonal jumps (Atanassov; OmniNet
     /// has a single stage and samples forward jumps from the start).
     pub fn stage(&self) -> usize {
-        self.stage
+        self.task.stage
     }
 
     /// The settings.
     pub fn settings(&self) -> &BaselineSettings {
-        &self.settings
+        &self.task.s
     }
+}
 
-    fn gather(&mut self) {
-        for (i, e) in self.envs.iter().enumerate() {
-            self.obs[i * OBS_DIM..(i + 1) * OBS_DIM].copy_from_slice(&e.obs);
-            self.rewards[i] = e.reward;
-            self.terminated[i] = e.terminated;
-            self.truncated[i] = e.truncated;
-            if let Some(end) = e.ended {
-                self.ended.push(end);
-                if end.jump {
-                    self.window.push_back(end.success);
-                    if self.window.len() > self.settings.stage_window {
-                        self.window.pop_front();
-                    }
-                }
+impl EpisodeSink<EpisodeEnd> for Baseline {
+    fn collect(&mut self, end: EpisodeEnd) {
+        self.ended.push(end);
+        if end.jump {
+            self.window.push_back(end.success);
+            if self.window.len() > self.s.stage_window {
+                self.window.pop_front();
             }
         }
-        if self.settings.method == Method::Atanassov
+    }
+    fn collected(&mut self) {
+        if self.s.method == Method::Atanassov
             && self.stage == 0
-            && self.window.len() == self.settings.stage_window
+            && self.window.len() == self.s.stage_window
         {
-            let rate = self.window.iter().filter(|&&s| s).count() as f64
-                / self.settings.stage_window as f64;
-            if rate >= self.settings.stage_threshold {
+            let rate =
+                self.window.iter().filter(|&&s| s).count() as f64 / self.s.stage_window as f64;
+            if rate >= self.s.stage_threshold {
                 self.stage = 1;
                 self.window.clear();
             }
         }
+    }
+    fn restarted(&mut self) {
+        self.ended.clear();
     }
 }
 
@@ -651,16 +599,23 @@ fn gauss(err2: f64, sigma: f64) -> f64 {
     (-err2 / sigma).exp()
 }
 
-impl One {
-    fn reset(&mut self, c: &Ctx<'_>, index: usize) -> Result<(), BackendError> {
-        let mut rng = EpisodeRng::new(c.seed, index as u64, self.episode);
-        self.episode += 1;
-        let mut q = self.q0.clone();
-        for s in 0..12 {
-            q[c.k.map.idx_q[s]] += rng.uniform(-c.s.init_noise, c.s.init_noise);
-        }
-        let v = vec![0.0; q.len() - 1];
-        self.backend.set_state(0, &q, &v)?;
+impl SingleRobotEnv for BaselineEnv {
+    type Task = Baseline;
+    type End = EpisodeEnd;
+
+    fn reset(
+        &mut self,
+        c: &Baseline,
+        index: usize,
+        out: &mut EnvOutputs<EpisodeEnd>,
+    ) -> Result<(), BackendError> {
+        let (q, mut rng) = start_episode(
+            &mut self.backend,
+            &self.q0,
+            &c.k.map,
+            c.s.init_noise,
+            (c.seed, index, &mut self.episode),
+        )?;
         let base = [q[0], q[1], q[2]];
         let rot = quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]]);
         let yaw = heading(&rot);
@@ -715,24 +670,17 @@ impl One {
         };
         self.air_time = [0.0; 4];
         self.last_contact = [true; 4];
-        self.observe(c);
+        self.observe(c, &mut out.obs);
         Ok(())
     }
 
-    fn observe(&mut self, c: &Ctx<'_>) {
-        robot_observation(
-            self.backend.q(0),
-            self.backend.v(0),
-            &c.k.map,
-            &c.k.stance,
-            &self.action,
-            &self.cmd.obs,
-            &self.cmd.pad,
-            &mut self.obs,
-        );
-    }
-
-    fn step(&mut self, c: &Ctx<'_>, index: usize, u: &[f32]) -> Result<(), BackendError> {
+    fn step(
+        &mut self,
+        c: &Baseline,
+        index: usize,
+        u: &[f32],
+        out: &mut EnvOutputs<EpisodeEnd>,
+    ) -> Result<(), BackendError> {
         let prev = self.action;
         let raw: [f64; 12] =
             core::array::from_fn(|s| f64::from(u[s]).clamp(-c.k.action_clip, c.k.action_clip));
@@ -905,9 +853,9 @@ impl One {
                 (term, (r * pdt, 0.0))
             }
         };
-        self.terminated = terminated;
-        self.truncated = !terminated && t >= c.s.episode_length - 1e-9;
-        let done = self.terminated || self.truncated;
+        out.terminated = terminated;
+        out.truncated = !terminated && t >= c.s.episode_length - 1e-9;
+        let done = out.terminated || out.truncated;
         let mut pos = reward_live.0;
         if done && c.s.method == Method::Atanassov && js.has_jumped {
             // Paid once, at the end, only for robots that really jumped.
@@ -921,13 +869,13 @@ impl One {
                         0.0
                     });
         }
-        self.reward = match c.s.method {
+        out.reward = match c.s.method {
             Method::Atanassov => pos * (reward_live.1 / 0.2).exp(),
             Method::OmniNet => pos,
         };
-        self.ended = None;
-        self.final_obs = None;
-        self.observe(c);
+        out.ended = None;
+        out.final_obs = None;
+        self.observe(c, &mut out.obs);
         if done {
             let rise = if js.was_in_flight {
                 js.max_z - c.k.stand
@@ -940,7 +888,7 @@ impl One {
             } else {
                 f64::INFINITY
             };
-            self.ended = Some(EpisodeEnd {
+            out.ended = Some(EpisodeEnd {
                 jump: cmd.jump,
                 jumped: js.has_jumped,
                 rise,
@@ -953,105 +901,26 @@ impl One {
                     && z >= 0.5 * c.k.stand
                     && tilt <= 0.8
                     && hit_all <= 1.0,
-                terminated: self.terminated,
+                terminated: out.terminated,
             });
-            self.final_obs = Some(self.obs);
-            self.reset(c, index)?;
+            out.final_obs = Some(out.obs);
+            self.reset(c, index, out)?;
         }
         Ok(())
     }
 }
 
-impl MultiAgentVecEnv for BaselineJump {
-    type Error = BaselineError;
-
-    fn num_envs(&self) -> usize {
-        self.envs.len()
-    }
-    fn num_agents(&self) -> usize {
-        1
-    }
-    fn obs_dim(&self, _: usize) -> usize {
-        OBS_DIM
-    }
-    fn state_dim(&self) -> usize {
-        OBS_DIM
-    }
-    fn action_dim(&self, _: usize) -> usize {
-        ACTION_DIM
-    }
-
-    fn reset(&mut self) -> Result<(), BaselineError> {
-        let c = Ctx {
-            k: &self.k,
-            s: &self.settings,
-            stage: self.stage,
-            seed: self.seed,
-        };
-        let res: Result<(), BackendError> =
-            self.envs.iter_mut().enumerate().try_for_each(|(i, e)| {
-                e.reset(&c, i)?;
-                e.reward = 0.0;
-                e.terminated = false;
-                e.truncated = false;
-                e.ended = None;
-                Ok(())
-            });
-        res?;
-        self.gather();
-        self.ended.clear();
-        Ok(())
-    }
-
-    fn step(&mut self, actions: &[&[f32]]) -> Result<(), BaselineError> {
-        let n = self.envs.len();
-        let a = actions.first().copied().unwrap_or(&[]);
-        if a.len() != n * ACTION_DIM {
-            return Err(BaselineError::Action(format!(
-                "{} values, expected {}",
-                a.len(),
-                n * ACTION_DIM
-            )));
-        }
-        if let Some(i) = a.iter().position(|x| !x.is_finite()) {
-            return Err(BaselineError::Action(format!("value {i} is not finite")));
-        }
-        let c = Ctx {
-            k: &self.k,
-            s: &self.settings,
-            stage: self.stage,
-            seed: self.seed,
-        };
-        let envs = &mut self.envs;
-        let res: Result<(), BackendError> = self.pool.install(|| {
-            envs.par_iter_mut()
-                .enumerate()
-                .try_for_each(|(i, e)| e.step(&c, i, &a[i * ACTION_DIM..(i + 1) * ACTION_DIM]))
-        });
-        res?;
-        self.gather();
-        Ok(())
-    }
-
-    fn obs(&self, _: usize) -> &[f32] {
-        &self.obs
-    }
-    fn state(&self) -> &[f32] {
-        &self.obs
-    }
-    fn rewards(&self, _: usize) -> &[f64] {
-        &self.rewards
-    }
-    fn terminated(&self) -> &[bool] {
-        &self.terminated
-    }
-    fn truncated(&self) -> &[bool] {
-        &self.truncated
-    }
-    fn final_obs(&self, _: usize, env: usize) -> Option<&[f32]> {
-        self.envs.get(env)?.final_obs.as_ref().map(|o| o.as_slice())
-    }
-    fn final_state(&self, env: usize) -> Option<&[f32]> {
-        self.final_obs(0, env)
+impl BaselineEnv {
+    fn observe(&self, c: &Baseline, obs: &mut [f32; OBS_DIM]) {
+        robot_observation(
+            self.backend.q(0),
+            self.backend.v(0),
+            &c.k.map,
+            &c.k.stance,
+            &self.action,
+            &self.cmd.obs,
+            &self.cmd.pad,
+            obs,
+        );
     }
 }

@@ -66,26 +66,24 @@ impl Default for SoloSettings {
     }
 }
 
-struct One {
+/// One solo-jump env.
+pub struct SoloEnv {
     backend: NativeBackend,
     q0: Vec<f64>,
     pd: PdController,
     tau: Vec<f64>,
     target: Vec<f64>,
     action: [f64; 12],
-    obs: [f32; OBS_DIM],
-    final_obs: Option<[f32; OBS_DIM]>,
     steps: u64,
     episode: u64,
     peak: f64,
-    reward: f64,
-    terminated: bool,
-    truncated: bool,
-    finished_peak: Option<f64>,
 }
 
 /// `N` solo-jump envs stepped in parallel (see the [module docs](self)).
-pub struct SoloJump {
+pub type SoloJump = SoloVecEnv<SoloEnv>;
+
+/// The solo jump's robot-level constants and metrics, shared by its envs.
+pub struct Solo {
     model: Model,
     map: LegMap,
     stance: [f64; 12],
@@ -93,27 +91,25 @@ pub struct SoloJump {
     v0: usize,
     settings: SoloSettings,
     seed: u64,
-    envs: Vec<One>,
-    pool: rayon::ThreadPool,
-    obs: Vec<f32>,
-    rewards: Vec<f64>,
-    terminated: Vec<bool>,
-    truncated: Vec<bool>,
     peaks: Vec<f64>,
 }
 
 impl std::fmt::Debug for SoloJump {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SoloJump")
-            .field("robot", &self.model.name)
+            .field("robot", &self.task.model.name)
             .field("envs", &self.envs.len())
             .finish_non_exhaustive()
     }
 }
 
 /// Why the solo env failed.
+pub type SoloError = SingleRobotError;
+
+/// Why a single-robot vec-env ([`SoloJump`], [`BaselineJump`](crate::baseline::BaselineJump))
+/// failed.
 #[derive(Debug, thiserror::Error)]
-pub enum SoloError {
+pub enum SingleRobotError {
     /// The physics refused.
     #[error(transparent)]
     Backend(#[from] BackendError),
@@ -146,139 +142,91 @@ impl SoloJump {
                 "gravity and episode_length must be > 0".into(),
             ));
         }
-        let map = LegMap::new(&model).map_err(|e| SoloError::Setup(e.to_string()))?;
-        let stance = default_stance(&model.name);
         let (kp, kd) = hold_gains(&model.name);
-        let mut scene =
-            standing(model.clone(), &stance).map_err(|e| SoloError::Setup(e.to_string()))?;
-        scene.gravity = Vec3::new(0.0, 0.0, -settings.gravity);
-        let q0 = scene.robots[0].q.clone();
-        let first = model.first_joint_index();
-        let v0 = model.joints[first].idx_v;
-        let mut target = vec![0.0; 12];
-        for s in 0..12 {
-            target[map.idx_v[s] - v0] = stance[s];
-        }
-        let pd = PdController::new(&model, kp, kd, &target)
-            .map_err(|e| SoloError::Setup(e.to_string()))?;
+        let st = Standing::new(&model, settings.gravity, kp, kd)?;
         let mut envs = Vec::with_capacity(num_envs);
         for _ in 0..num_envs {
-            envs.push(One {
-                backend: NativeBackend::new(&scene)?,
-                q0: q0.clone(),
-                pd: pd.clone(),
+            envs.push(SoloEnv {
+                backend: NativeBackend::new(&st.scene)?,
+                q0: st.q0.clone(),
+                pd: st.pd.clone(),
                 tau: vec![0.0; 12],
-                target: target.clone(),
+                target: st.target.clone(),
                 action: [0.0; 12],
-                obs: [0.0; OBS_DIM],
-                final_obs: None,
                 steps: 0,
                 episode: 0,
                 peak: 0.0,
-                reward: 0.0,
-                terminated: false,
-                truncated: false,
-                finished_peak: None,
             });
         }
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| SoloError::Setup(e.to_string()))?;
-        Ok(SoloJump {
-            stand_height: q0[2],
+        let task = Solo {
+            stand_height: st.q0[2],
             model,
-            map,
-            stance,
-            v0,
+            map: st.map,
+            stance: st.stance,
+            v0: st.v0,
             settings,
             seed,
-            envs,
-            pool,
-            obs: vec![0.0; num_envs * OBS_DIM],
-            rewards: vec![0.0; num_envs],
-            terminated: vec![false; num_envs],
-            truncated: vec![false; num_envs],
             peaks: Vec::new(),
-        })
+        };
+        SoloVecEnv::from_parts(task, envs, threads).map_err(|e| SoloError::Setup(e.to_string()))
     }
 
     /// Peak base heights of the episodes finished since the last call, m.
     pub fn take_peaks(&mut self) -> Vec<f64> {
-        std::mem::take(&mut self.peaks)
+        std::mem::take(&mut self.task.peaks)
     }
 
     /// Base height standing, m.
     pub fn stand_height(&self) -> f64 {
-        self.stand_height
-    }
-
-    fn gather(&mut self) {
-        for (i, e) in self.envs.iter().enumerate() {
-            self.obs[i * OBS_DIM..(i + 1) * OBS_DIM].copy_from_slice(&e.obs);
-            self.rewards[i] = e.reward;
-            self.terminated[i] = e.terminated;
-            self.truncated[i] = e.truncated;
-            if let Some(p) = e.finished_peak {
-                self.peaks.push(p);
-            }
-        }
+        self.task.stand_height
     }
 }
 
-struct Ctx<'a> {
-    map: &'a LegMap,
-    stance: &'a [f64; 12],
-    stand_height: f64,
-    v0: usize,
-    s: &'a SoloSettings,
-    seed: u64,
+impl EpisodeSink<f64> for Solo {
+    fn collect(&mut self, peak: f64) {
+        self.peaks.push(peak);
+    }
+    fn restarted(&mut self) {
+        self.peaks.clear();
+    }
 }
 
-impl One {
-    fn reset(&mut self, c: &Ctx<'_>, index: usize) -> Result<(), BackendError> {
-        let mut rng = EpisodeRng::new(c.seed, index as u64, self.episode);
-        self.episode += 1;
-        let mut q = self.q0.clone();
-        for s in 0..12 {
-            q[c.map.idx_q[s]] += rng.uniform(-c.s.init_noise, c.s.init_noise);
-        }
-        let v = vec![0.0; q.len() - 1];
-        self.backend.set_state(0, &q, &v)?;
+impl SingleRobotEnv for SoloEnv {
+    type Task = Solo;
+    type End = f64;
+
+    fn reset(
+        &mut self,
+        c: &Solo,
+        index: usize,
+        out: &mut EnvOutputs<f64>,
+    ) -> Result<(), BackendError> {
+        let (q, _) = start_episode(
+            &mut self.backend,
+            &self.q0,
+            &c.map,
+            c.settings.init_noise,
+            (c.seed, index, &mut self.episode),
+        )?;
         self.action = [0.0; 12];
         self.steps = 0;
         self.peak = q[2];
-        self.observe(c);
+        self.observe(c, &mut out.obs);
         Ok(())
     }
 
-    fn observe(&mut self, c: &Ctx<'_>) {
-        let cmd = Command {
-            velocity_xy: [0.0; 2],
-            yaw: 0.0,
-            height: c.stand_height,
-        };
-        let target = TargetObject {
-            position: [0.0; 3],
-            size: [0.0; 3],
-        };
-        robot_observation(
-            self.backend.q(0),
-            self.backend.v(0),
-            c.map,
-            c.stance,
-            &self.action,
-            &cmd,
-            &target,
-            &mut self.obs,
-        );
-    }
-
-    fn step(&mut self, c: &Ctx<'_>, index: usize, u: &[f32]) -> Result<(), BackendError> {
+    fn step(
+        &mut self,
+        c: &Solo,
+        index: usize,
+        u: &[f32],
+        out: &mut EnvOutputs<f64>,
+    ) -> Result<(), BackendError> {
         let prev = self.action;
         for s in 0..12 {
             self.action[s] = f64::from(u[s]).clamp(-100.0, 100.0);
-            self.target[c.map.idx_v[s] - c.v0] = c.stance[s] + c.s.action_scale * self.action[s];
+            self.target[c.map.idx_v[s] - c.v0] =
+                c.stance[s] + c.settings.action_scale * self.action[s];
         }
         self.pd.target.copy_from_slice(&self.target);
         for _ in 0..SUBSTEPS {
@@ -303,32 +251,248 @@ impl One {
             .map(|s| (self.action[s] - prev[s]).powi(2))
             .sum::<f64>()
             / 12.0;
-        self.reward = if airborne {
-            c.s.w_up * vz.max(0.0)
+        out.reward = if airborne {
+            c.settings.w_up * vz.max(0.0)
         } else {
             0.0
-        } + c.s.w_height * (z - c.stand_height).max(0.0)
-            - c.s.w_tilt * (1.0 + g[2])
-            - c.s.w_rate * rate;
+        } + c.settings.w_height * (z - c.stand_height).max(0.0)
+            - c.settings.w_tilt * (1.0 + g[2])
+            - c.settings.w_rate * rate;
         let t = self.steps as f64 * SUBSTEPS as f64 * DT;
-        self.terminated = (t > 0.2 && z < 0.6 * c.stand_height) || g[2] > -0.5;
-        self.truncated = !self.terminated && t >= c.s.episode_length;
-        self.finished_peak = None;
-        self.final_obs = None;
-        if self.terminated || self.truncated {
-            self.observe(c);
-            self.final_obs = Some(self.obs);
-            self.finished_peak = Some(self.peak);
-            self.reset(c, index)?;
+        out.terminated = (t > 0.2 && z < 0.6 * c.stand_height) || g[2] > -0.5;
+        out.truncated = !out.terminated && t >= c.settings.episode_length;
+        out.ended = None;
+        out.final_obs = None;
+        if out.terminated || out.truncated {
+            self.observe(c, &mut out.obs);
+            out.final_obs = Some(out.obs);
+            out.ended = Some(self.peak);
+            self.reset(c, index, out)?;
         } else {
-            self.observe(c);
+            self.observe(c, &mut out.obs);
         }
         Ok(())
     }
 }
 
-impl MultiAgentVecEnv for SoloJump {
-    type Error = SoloError;
+/// A quadruped standing on flat ground: what every single-robot env is built from.
+pub(crate) struct Standing {
+    /// Its legs.
+    pub map: LegMap,
+    /// Standing joint angles, canonical leg order.
+    pub stance: [f64; 12],
+    /// The robot standing alone on the ground.
+    pub scene: cojump_core::backend::Scene,
+    /// Its standing configuration.
+    pub q0: Vec<f64>,
+    /// Velocity index of the first leg joint.
+    pub v0: usize,
+    /// PD targets of the stance, model order.
+    pub target: Vec<f64>,
+    /// The PD holding the stance.
+    pub pd: PdController,
+}
+
+impl Standing {
+    /// `model` standing under `gravity` (m/s²), held by PD gains `kp`, `kd`.
+    pub(crate) fn new(
+        model: &Model,
+        gravity: f64,
+        kp: f64,
+        kd: f64,
+    ) -> Result<Self, SingleRobotError> {
+        let setup = |e: cojump_core::CoreError| SingleRobotError::Setup(e.to_string());
+        let map = LegMap::new(model).map_err(setup)?;
+        let stance = default_stance(&model.name);
+        let mut scene = standing(model.clone(), &stance).map_err(setup)?;
+        scene.gravity = Vec3::new(0.0, 0.0, -gravity);
+        let q0 = scene.robots[0].q.clone();
+        let v0 = model.joints[model.first_joint_index()].idx_v;
+        let mut target = vec![0.0; 12];
+        for s in 0..12 {
+            target[map.idx_v[s] - v0] = stance[s];
+        }
+        let pd = PdController::new(model, kp, kd, &target).map_err(setup)?;
+        Ok(Standing {
+            map,
+            stance,
+            scene,
+            q0,
+            v0,
+            target,
+            pd,
+        })
+    }
+}
+
+/// Starts episode `*episode` of env `index` (and counts it): puts `backend`'s robot back at
+/// `q0` with uniform noise of ±`noise` rad on every leg joint (drawn in canonical leg order
+/// from the episode's stream) and at rest. Returns the configuration and the stream, for the
+/// episode's further draws.
+pub(crate) fn start_episode(
+    backend: &mut NativeBackend,
+    q0: &[f64],
+    map: &LegMap,
+    noise: f64,
+    (seed, index, episode): (u64, usize, &mut u64),
+) -> Result<(Vec<f64>, EpisodeRng), BackendError> {
+    let mut rng = EpisodeRng::new(seed, index as u64, *episode);
+    *episode += 1;
+    let mut q = q0.to_vec();
+    for s in 0..12 {
+        q[map.idx_q[s]] += rng.uniform(-noise, noise);
+    }
+    let v = vec![0.0; q.len() - 1];
+    backend.set_state(0, &q, &v)?;
+    Ok((q, rng))
+}
+
+impl SoloEnv {
+    fn observe(&self, c: &Solo, obs: &mut [f32; OBS_DIM]) {
+        let cmd = Command {
+            velocity_xy: [0.0; 2],
+            yaw: 0.0,
+            height: c.stand_height,
+        };
+        let target = TargetObject {
+            position: [0.0; 3],
+            size: [0.0; 3],
+        };
+        robot_observation(
+            self.backend.q(0),
+            self.backend.v(0),
+            &c.map,
+            &c.stance,
+            &self.action,
+            &cmd,
+            &target,
+            obs,
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The single-robot vec-env
+// ---------------------------------------------------------------------------------------------
+
+/// What one env of a [`SoloVecEnv`] reports after a step; `E` is what a finished episode
+/// reports (its peak height, its [`EpisodeEnd`](crate::baseline::EpisodeEnd)).
+#[derive(Debug, Clone, Copy)]
+pub struct EnvOutputs<E> {
+    /// The observation now.
+    pub obs: [f32; OBS_DIM],
+    /// The last observation of the episode that ended in the last step, if one did.
+    pub final_obs: Option<[f32; OBS_DIM]>,
+    /// The reward of the last step.
+    pub reward: f64,
+    /// The episode ended in failure in the last step.
+    pub terminated: bool,
+    /// The episode timed out in the last step.
+    pub truncated: bool,
+    /// The report of the episode that ended in the last step, if one did.
+    pub ended: Option<E>,
+}
+
+impl<E> EnvOutputs<E> {
+    fn new() -> Self {
+        EnvOutputs {
+            obs: [0.0; OBS_DIM],
+            final_obs: None,
+            reward: 0.0,
+            terminated: false,
+            truncated: false,
+            ended: None,
+        }
+    }
+}
+
+/// One env of a [`SoloVecEnv`]: a single robot's physics and episode. [`SoloEnv`] (the solo
+/// jump) and [`BaselineEnv`](crate::baseline::BaselineEnv) (the single-agent baselines) are
+/// the two.
+pub trait SingleRobotEnv: Send {
+    /// What the envs share: constants, settings, and what it keeps of finished episodes.
+    type Task: EpisodeSink<Self::End> + Sync;
+    /// What a finished episode reports.
+    type End: Copy + Send;
+    /// Starts a new episode of env `index`, writing its observation to `out`.
+    fn reset(
+        &mut self,
+        task: &Self::Task,
+        index: usize,
+        out: &mut EnvOutputs<Self::End>,
+    ) -> Result<(), BackendError>;
+    /// One policy step of env `index` with its actions `u`, resetting it when the episode
+    /// ends; writes what it reports to `out`.
+    fn step(
+        &mut self,
+        task: &Self::Task,
+        index: usize,
+        u: &[f32],
+        out: &mut EnvOutputs<Self::End>,
+    ) -> Result<(), BackendError>;
+}
+
+/// What the task of a [`SoloVecEnv`] keeps of its finished episodes.
+pub trait EpisodeSink<E> {
+    /// One finished episode's report, in env order after every batch.
+    fn collect(&mut self, end: E);
+    /// After every env's report of a batch (e.g. a curriculum stage).
+    fn collected(&mut self) {}
+    /// After a reset of all envs: drops what the resets reported.
+    fn restarted(&mut self);
+}
+
+/// `N` envs of one robot, each its own physics, stepped in parallel on a thread pool: a
+/// single-agent [`MultiAgentVecEnv`] whose observation is also its state.
+pub struct SoloVecEnv<E: SingleRobotEnv> {
+    /// What the envs share (their task's constants and collected metrics).
+    pub(crate) task: E::Task,
+    envs: Vec<(E, EnvOutputs<E::End>)>,
+    pool: rayon::ThreadPool,
+    obs: Vec<f32>,
+    rewards: Vec<f64>,
+    terminated: Vec<bool>,
+    truncated: Vec<bool>,
+}
+
+impl<E: SingleRobotEnv> SoloVecEnv<E> {
+    /// `envs` of `task` on a pool of `threads` threads.
+    pub(crate) fn from_parts(
+        task: E::Task,
+        envs: Vec<E>,
+        threads: usize,
+    ) -> Result<Self, rayon::ThreadPoolBuildError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        let n = envs.len();
+        Ok(SoloVecEnv {
+            task,
+            envs: envs.into_iter().map(|e| (e, EnvOutputs::new())).collect(),
+            pool,
+            obs: vec![0.0; n * OBS_DIM],
+            rewards: vec![0.0; n],
+            terminated: vec![false; n],
+            truncated: vec![false; n],
+        })
+    }
+
+    fn gather(&mut self) {
+        for (i, (_, out)) in self.envs.iter().enumerate() {
+            self.obs[i * OBS_DIM..(i + 1) * OBS_DIM].copy_from_slice(&out.obs);
+            self.rewards[i] = out.reward;
+            self.terminated[i] = out.terminated;
+            self.truncated[i] = out.truncated;
+            if let Some(end) = out.ended {
+                self.task.collect(end);
+            }
+        }
+        self.task.collected();
+    }
+}
+
+impl<E: SingleRobotEnv> MultiAgentVecEnv for SoloVecEnv<E> {
+    type Error = SingleRobotError;
 
     fn num_envs(&self) -> usize {
         self.envs.len()
@@ -346,53 +510,39 @@ impl MultiAgentVecEnv for SoloJump {
         ACTION_DIM
     }
 
-    fn reset(&mut self) -> Result<(), SoloError> {
-        let c = Ctx {
-            map: &self.map,
-            stance: &self.stance,
-            stand_height: self.stand_height,
-            v0: self.v0,
-            s: &self.settings,
-            seed: self.seed,
-        };
-        for (i, e) in self.envs.iter_mut().enumerate() {
-            e.reset(&c, i)?;
-            e.reward = 0.0;
-            e.terminated = false;
-            e.truncated = false;
-            e.finished_peak = None;
+    fn reset(&mut self) -> Result<(), SingleRobotError> {
+        for (i, (e, out)) in self.envs.iter_mut().enumerate() {
+            e.reset(&self.task, i, out)?;
+            out.reward = 0.0;
+            out.terminated = false;
+            out.truncated = false;
+            out.ended = None;
         }
         self.gather();
-        self.peaks.clear();
+        self.task.restarted();
         Ok(())
     }
 
-    fn step(&mut self, actions: &[&[f32]]) -> Result<(), SoloError> {
+    fn step(&mut self, actions: &[&[f32]]) -> Result<(), SingleRobotError> {
         let n = self.envs.len();
         let a = actions.first().copied().unwrap_or(&[]);
         if a.len() != n * ACTION_DIM {
-            return Err(SoloError::Action(format!(
+            return Err(SingleRobotError::Action(format!(
                 "{} values, expected {}",
                 a.len(),
                 n * ACTION_DIM
             )));
         }
         if let Some(i) = a.iter().position(|x| !x.is_finite()) {
-            return Err(SoloError::Action(format!("value {i} is not finite")));
+            return Err(SingleRobotError::Action(format!("value {i} is not finite")));
         }
-        let c = Ctx {
-            map: &self.map,
-            stance: &self.stance,
-            stand_height: self.stand_height,
-            v0: self.v0,
-            s: &self.settings,
-            seed: self.seed,
-        };
+        let (task, envs) = (&self.task, &mut self.envs);
         let res: Result<(), BackendError> = self.pool.install(|| {
-            self.envs
-                .par_iter_mut()
+            envs.par_iter_mut()
                 .enumerate()
-                .try_for_each(|(i, e)| e.step(&c, i, &a[i * ACTION_DIM..(i + 1) * ACTION_DIM]))
+                .try_for_each(|(i, (e, out))| {
+                    e.step(task, i, &a[i * ACTION_DIM..(i + 1) * ACTION_DIM], out)
+                })
         });
         res?;
         self.gather();
@@ -415,7 +565,12 @@ impl MultiAgentVecEnv for SoloJump {
         &self.truncated
     }
     fn final_obs(&self, _: usize, env: usize) -> Option<&[f32]> {
-        self.envs.get(env)?.final_obs.as_ref().map(|o| o.as_slice())
+        self.envs
+            .get(env)?
+            .1
+            .final_obs
+            .as_ref()
+            .map(|o| o.as_slice())
     }
     fn final_state(&self, env: usize) -> Option<&[f32]> {
         self.final_obs(0, env)
