@@ -687,6 +687,54 @@ impl Default for EvalRun {
     }
 }
 
+/// One seed of [`evaluate`]: its envs, built on whichever backend, and what runs on them.
+struct EvalSeed<'a> {
+    models: (&'a cojump_core::Model, &'a cojump_core::Model),
+    cfg: &'a TaskConfig,
+    num_envs: usize,
+    threads: usize,
+    params: &'a cojump_core::curriculum::TaskParams,
+    pols: &'a mut EvalPolicies,
+    episodes: usize,
+    max_steps: usize,
+    picker: Option<&'a mut EpisodePicker>,
+    seed: u64,
+}
+
+impl EvalSeed<'_> {
+    /// The seed's episodes on the backend `factory` builds.
+    fn run<B, F>(&mut self, factory: F) -> Result<Vec<EpisodeMetrics>, CliError>
+    where
+        B: cojump_core::backend::PhysicsBackend + Send,
+        F: Fn(&cojump_core::backend::Scene) -> Result<B, cojump_core::backend::BackendError>
+            + Clone
+            + Send
+            + Sync
+            + 'static,
+    {
+        let venv_err = |e: crate::vec_env::VecEnvError| CliError(e.to_string());
+        let (l, j) = self.models;
+        let mut v = VecEnv::with_factory(
+            l,
+            j,
+            &self.cfg.env,
+            self.num_envs,
+            eval_env_seed(self.seed),
+            self.threads,
+            factory,
+        )
+        .map_err(venv_err)?;
+        v.reset_all(self.params).map_err(venv_err)?;
+        eval_episodes(
+            &mut v,
+            self.pols,
+            self.episodes,
+            self.max_steps,
+            (self.picker.as_deref_mut(), self.seed),
+        )
+    }
+}
+
 /// The paper's comparison-table columns of `pols` on `cfg`'s Co-jump task at `params`:
 /// `(over seeds, per seed)`, each seed `run.episodes` episodes with the deterministic (mean)
 /// actions, on `run.backend` (`native`, or `mujoco` / `rapier` where built: sim-to-sim).
@@ -719,62 +767,24 @@ pub fn evaluate(
     let max_steps = steps_per_episode * (episodes.div_ceil(n) + 1);
     let mut per_seed = Vec::new();
     for seed in run.first_seed..run.first_seed.saturating_add(seeds) {
-        let s = eval_env_seed(seed);
-        let venv_err = |e: crate::vec_env::VecEnvError| CliError(e.to_string());
+        let mut on = EvalSeed {
+            models: (&l, &j),
+            cfg,
+            num_envs: n,
+            threads,
+            params,
+            pols: &mut *pols,
+            episodes,
+            max_steps,
+            picker: picker.as_deref_mut(),
+            seed,
+        };
         let got = match backend {
-            "native" => {
-                let mut v = VecEnv::new(&l, &j, &cfg.env, n, s, threads).map_err(venv_err)?;
-                v.reset_all(params).map_err(venv_err)?;
-                eval_episodes(
-                    &mut v,
-                    pols,
-                    episodes,
-                    max_steps,
-                    (picker.as_deref_mut(), seed),
-                )?
-            }
+            "native" => on.run(cojump_native::NativeBackend::new)?,
             #[cfg(feature = "mujoco")]
-            "mujoco" => {
-                let mut v = VecEnv::with_factory(
-                    &l,
-                    &j,
-                    &cfg.env,
-                    n,
-                    s,
-                    threads,
-                    cojump_mujoco::MujocoBackend::new,
-                )
-                .map_err(venv_err)?;
-                v.reset_all(params).map_err(venv_err)?;
-                eval_episodes(
-                    &mut v,
-                    pols,
-                    episodes,
-                    max_steps,
-                    (picker.as_deref_mut(), seed),
-                )?
-            }
+            "mujoco" => on.run(cojump_mujoco::MujocoBackend::new)?,
             #[cfg(feature = "rapier")]
-            "rapier" => {
-                let mut v = VecEnv::with_factory(
-                    &l,
-                    &j,
-                    &cfg.env,
-                    n,
-                    s,
-                    threads,
-                    cojump_rapier::RapierBackend::new,
-                )
-                .map_err(venv_err)?;
-                v.reset_all(params).map_err(venv_err)?;
-                eval_episodes(
-                    &mut v,
-                    pols,
-                    episodes,
-                    max_steps,
-                    (picker.as_deref_mut(), seed),
-                )?
-            }
+            "rapier" => on.run(cojump_rapier::RapierBackend::new)?,
             other => {
                 return Err(CliError(format!(
                     "--backend {other}: not available in this build (built: {}; MuJoCo needs \
