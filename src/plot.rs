@@ -123,6 +123,21 @@ pub(crate) fn draw_err<E: std::fmt::Display>(png: &Path) -> impl Fn(E) -> CliErr
     move |e| CliError(format!("{}: drawing: {e}", png.display()))
 }
 
+/// Draws `chart`'s series legend in the one style of every plot (upper left, on a light box).
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    png: &Path,
+) -> Result<(), CliError> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 13).into_font())
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(draw_err(png))
+}
+
 /// Reads `csv` (a `cojump train` log) and writes a training-curve PNG to `png` (1200×900, 4
 /// panels over samples: mean reward per step, success rate & peak jumper height, gravity &
 /// curriculum stages, policy std & KL).
@@ -316,14 +331,7 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
                 .label(name)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(("sans-serif", 13).into_font())
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(&de)?;
+        draw_legend(&mut chart, path)?;
     }
     root.present().map_err(&de)?;
     Ok(())

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 
 use super::Replay;
 use crate::cli::CliError;
-use crate::plot::{draw_err, write_png_atomic, y_range};
+use crate::plot::{draw_err, draw_legend, write_png_atomic, y_range};
 
 const LAUNCHER: RGBColor = RGBColor(31, 119, 180);
 const JUMPER: RGBColor = RGBColor(214, 39, 40);
@@ -207,14 +207,7 @@ fn draw_episode(replay: &Replay, path: &Path) -> Result<(), CliError> {
             }
         }
         if legend {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .label_font(("sans-serif", 13).into_font())
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()
-                .map_err(&de)?;
+            draw_legend(&mut chart, path)?;
         }
     }
     root.present().map_err(&de)?;
