@@ -298,6 +298,32 @@ pub struct StepStats {
     pub solver_residual: f64,
 }
 
+/// Writes the [`PhysicsBackend`] accessors that every backend answers alike from its robot
+/// records (`num_robots`, `model`, `robot_name`, `q`, `v`), inside an
+/// `impl PhysicsBackend for …` block. The backend keeps its robots in a field `robots` (a
+/// `Vec` or slice) of records with fields `name: String`, `model: Model`, `q: Vec<f64>` and
+/// `v: Vec<f64>`; an out-of-range `r` panics, as the trait allows.
+#[macro_export]
+macro_rules! robot_accessors {
+    () => {
+        fn num_robots(&self) -> usize {
+            self.robots.len()
+        }
+        fn model(&self, r: usize) -> &$crate::Model {
+            &self.robots[r].model
+        }
+        fn robot_name(&self, r: usize) -> &str {
+            &self.robots[r].name
+        }
+        fn q(&self, r: usize) -> &[f64] {
+            &self.robots[r].q
+        }
+        fn v(&self, r: usize) -> &[f64] {
+            &self.robots[r].v
+        }
+    };
+}
+
 /// A physics engine stepping a [`Scene`].
 pub trait PhysicsBackend {
     /// Short name (`"native"`, `"mujoco"`, `"rapier"`).

@@ -880,25 +880,7 @@ impl PhysicsBackend for RapierBackend {
         "rapier"
     }
 
-    fn num_robots(&self) -> usize {
-        self.robots.len()
-    }
-
-    fn model(&self, r: usize) -> &Model {
-        &self.robots[r].model
-    }
-
-    fn robot_name(&self, r: usize) -> &str {
-        &self.robots[r].name
-    }
-
-    fn q(&self, r: usize) -> &[f64] {
-        &self.robots[r].q
-    }
-
-    fn v(&self, r: usize) -> &[f64] {
-        &self.robots[r].v
-    }
+    cojump_core::robot_accessors!();
 
     fn set_state(&mut self, r: usize, q: &[f64], v: &[f64]) -> Result<(), BackendError> {
         let robot = self
