@@ -13,18 +13,14 @@
 //! times the factory (the world rebuilt at every reset); the task share is the rest of
 //! `CojumpEnv::step` (actuators, phases, rewards, metrics, observations).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::Arc;
 use std::time::Instant;
 
+use cojump::cli::bench::alloc::{live_bytes, mark_installed, CountingAlloc};
+use cojump::cli::bench::timed::{timed_factory, PhysicsClock, Timed};
 use cojump::config::TaskConfig;
-use cojump::core::backend::{
-    BackendError, ContactReport, DynamicsParams, PhysicsBackend, Scene, StepStats,
-};
+use cojump::core::backend::Scene;
 use cojump::core::curriculum::TaskParams;
 use cojump::core::randomization::EpisodeRng;
-use cojump::core::spatial::{Force, Vec3};
 use cojump::core::task::env::CojumpEnv;
 use cojump::core::task::observation::ACTION_DIM;
 use cojump::core::Model;
@@ -33,84 +29,9 @@ use cojump::train::CojumpTraining;
 use cojump::trainers::{Mode, MultiAgentVecEnv, PpoConfig, Trainer};
 use cojump::vec_env::VecEnv;
 
-/// Counts live heap bytes, for memory per env.
-struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        LIVE.fetch_add(l.size(), Ordering::Relaxed);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        LIVE.fetch_sub(l.size(), Ordering::Relaxed);
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        LIVE.fetch_add(n, Ordering::Relaxed);
-        LIVE.fetch_sub(l.size(), Ordering::Relaxed);
-        unsafe { System.realloc(p, l, n) }
-    }
-}
-
+// The binary's counting allocator and timed backend (`cojump bench` uses the same ones).
 #[global_allocator]
-static ALLOC: Counting = Counting;
-
-/// The native backend with its `step` time accumulated into a shared counter (ns).
-struct Timed {
-    inner: NativeBackend,
-    ns: Arc<AtomicU64>,
-}
-
-impl PhysicsBackend for Timed {
-    fn name(&self) -> &'static str {
-        self.inner.name()
-    }
-    fn num_robots(&self) -> usize {
-        self.inner.num_robots()
-    }
-    fn model(&self, r: usize) -> &Model {
-        self.inner.model(r)
-    }
-    fn robot_name(&self, r: usize) -> &str {
-        self.inner.robot_name(r)
-    }
-    fn q(&self, r: usize) -> &[f64] {
-        self.inner.q(r)
-    }
-    fn v(&self, r: usize) -> &[f64] {
-        self.inner.v(r)
-    }
-    fn set_state(&mut self, r: usize, q: &[f64], v: &[f64]) -> Result<(), BackendError> {
-        self.inner.set_state(r, q, v)
-    }
-    fn set_gravity(&mut self, g: Vec3) {
-        self.inner.set_gravity(g)
-    }
-    fn set_dynamics_params(&mut self, r: usize, p: &DynamicsParams) -> Result<(), BackendError> {
-        self.inner.set_dynamics_params(r, p)
-    }
-    fn set_joint_torques(&mut self, r: usize, tau: &[f64]) -> Result<(), BackendError> {
-        self.inner.set_joint_torques(r, tau)
-    }
-    fn set_base_wrench(&mut self, r: usize, w: &Force) -> Result<(), BackendError> {
-        self.inner.set_base_wrench(r, w)
-    }
-    fn step(&mut self, dt: f64) -> Result<StepStats, BackendError> {
-        let t = Instant::now();
-        let out = self.inner.step(dt);
-        self.ns
-            .fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
-        out
-    }
-    fn contacts(&self, r: usize) -> &ContactReport {
-        self.inner.contacts(r)
-    }
-    fn time(&self) -> f64 {
-        self.inner.time()
-    }
-}
+static ALLOC: CountingAlloc = CountingAlloc;
 
 fn random_actions(rngs: &mut [EpisodeRng], out: &mut [[f32; ACTION_DIM]]) {
     for (r, a) in rngs.iter_mut().zip(out.iter_mut()) {
@@ -156,36 +77,21 @@ fn main() {
 
     // Memory per env: live heap bytes of a VecEnv of 256 envs (after its first reset, so that
     // the per-episode world is built), divided by 256.
-    let before = LIVE.load(Ordering::Relaxed);
+    mark_installed();
+    let live = || live_bytes().expect("counting allocator installed");
+    let before = live();
     let mut venv = VecEnv::new(&l, &j, &cfg.env, 256, 1, 1).expect("vec env");
     venv.reset_all(&TaskParams::default()).expect("reset");
-    let per_env = (LIVE.load(Ordering::Relaxed) - before) as f64 / 256.0;
+    let per_env = (live() - before) as f64 / 256.0;
     drop(venv);
 
     // One thread's split, on 16 envs stepped one after another.
-    let ns = Arc::new(AtomicU64::new(0));
-    let reset_ns = Arc::new(AtomicU64::new(0));
-    let mut envs: Vec<CojumpEnv<Timed>> = (0..16)
+    let clock = PhysicsClock::new();
+    let factory = timed_factory(|s: &Scene| NativeBackend::new(s), clock.clone());
+    let mut envs: Vec<CojumpEnv<Timed<NativeBackend>>> = (0..16)
         .map(|i| {
-            let ns = ns.clone();
-            let reset_ns = reset_ns.clone();
-            CojumpEnv::new(
-                l.clone(),
-                j.clone(),
-                move |s: &Scene| {
-                    let t = Instant::now();
-                    let inner = NativeBackend::new(s)?;
-                    reset_ns.fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
-                    Ok(Timed {
-                        inner,
-                        ns: ns.clone(),
-                    })
-                },
-                cfg.env.clone(),
-                1,
-                i,
-            )
-            .expect("env")
+            CojumpEnv::new(l.clone(), j.clone(), factory.clone(), cfg.env.clone(), 1, i)
+                .expect("env")
         })
         .collect();
     let params = TaskParams::default();
@@ -194,8 +100,7 @@ fn main() {
     }
     let mut rng = EpisodeRng::new(3, 0, 0);
     let split_steps = if quick { 100 } else { 1500 };
-    ns.store(0, Ordering::Relaxed);
-    reset_ns.store(0, Ordering::Relaxed);
+    clock.reset();
     let mut reset_total = 0u64;
     let mut resets = 0u64;
     let t = Instant::now();
@@ -214,8 +119,8 @@ fn main() {
     }
     let total = t.elapsed().as_nanos() as f64;
     let steps = (split_steps * envs.len()) as f64;
-    let physics = ns.load(Ordering::Relaxed) as f64;
-    let rebuild = reset_ns.load(Ordering::Relaxed) as f64;
+    let physics = clock.step_s() * 1e9;
+    let rebuild = clock.build_s() * 1e9;
     let reset_other = reset_total as f64 - rebuild;
     let task = total - physics - reset_total as f64;
 
@@ -292,14 +197,11 @@ fn main() {
             if threads > cores {
                 continue;
             }
-            let phys = Arc::new(AtomicU64::new(0));
+            let phys = PhysicsClock::new();
             let p2 = phys.clone();
             let venv =
                 VecEnv::with_factory(&l, &j, &cfg.env, envs_n, 1, threads, move |s: &Scene| {
-                    Ok(Timed {
-                        inner: NativeBackend::new(s)?,
-                        ns: p2.clone(),
-                    })
+                    Ok(Timed::new(NativeBackend::new(s)?, p2.clone()))
                 })
                 .expect("vec env");
             let mut env = CojumpTraining::from_vec_env(venv, &cfg).expect("training env");
@@ -313,7 +215,7 @@ fn main() {
             let mut trainer = Trainer::new(ppo, &env).expect("trainer");
             env.reset().expect("reset");
             trainer.iterate(&mut env).expect("warm-up iteration");
-            phys.store(0, Ordering::Relaxed);
+            phys.reset();
             let (mut t_env, mut t_inf, mut t_upd, mut samples) = (0.0, 0.0, 0.0, 0u64);
             let t = Instant::now();
             for _ in 0..iters {
@@ -325,7 +227,7 @@ fn main() {
             }
             let wall = t.elapsed().as_secs_f64();
             // Physics is timed inside the env threads: per thread, so divide by the count.
-            let t_phys = (phys.load(Ordering::Relaxed) as f64 * 1e-9 / threads as f64).min(t_env);
+            let t_phys = (phys.step_s() / threads as f64).min(t_env);
             let pct = |x: f64| 100.0 * x / wall;
             println!(
                 "| {name} | {envs_n} | {threads} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} |",
