@@ -122,15 +122,8 @@ impl ContactProblem<'_> {
     /// Checks sizes (A m × m, r, b and the rows' sum all m), finiteness, symmetry of A (to
     /// 1e-9 of its largest entry), μ ≥ 0 and r > 0. Returns m.
     pub fn validate(&self) -> Result<usize, CoreError> {
-        let m = self.a.nrows();
-        check_len("contact problem A (columns)", m, self.a.ncols())?;
-        check_len("contact problem r", m, self.r.len())?;
-        check_len("contact problem b", m, self.b.len())?;
-        let rows: usize = self.rows.iter().map(RowKind::rows).sum();
-        check_len("contact problem rows (sum of RowKind::rows)", m, rows)?;
+        let m = self.validate_sizes()?;
         check_finite("contact problem A", self.a.as_slice())?;
-        check_finite("contact problem r", self.r)?;
-        check_finite("contact problem b", self.b)?;
         for (i, &ri) in self.r.iter().enumerate() {
             if ri <= 0.0 {
                 return Err(CoreError::invalid(
