@@ -100,6 +100,26 @@ impl Default for TrainSettings {
 }
 
 impl TrainSettings {
+    /// The command line's `--envs` and `--network`, where given, over the config's (a network
+    /// preset also sets both PPO networks' hidden layers).
+    pub fn override_with(
+        &mut self,
+        ppo: &mut PpoConfig,
+        envs: Option<usize>,
+        network: Option<Network>,
+    ) {
+        if let Some(n) = envs {
+            self.envs = n;
+        }
+        if let Some(net) = network {
+            self.network = net;
+            if let Some(h) = net.hidden() {
+                ppo.actor_hidden = h.clone();
+                ppo.critic_hidden = h;
+            }
+        }
+    }
+
     /// Reads `cfg.train`, checking every key.
     pub fn from_config(cfg: &TaskConfig) -> Result<(Self, PpoConfig), CliError> {
         let s: TrainSettings =
@@ -262,16 +282,7 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         }
     };
     let (mut settings, mut ppo) = TrainSettings::from_config(&cfg)?;
-    if let Some(n) = args.envs {
-        settings.envs = n;
-    }
-    if let Some(net) = args.network {
-        settings.network = net;
-        if let Some(h) = net.hidden() {
-            ppo.actor_hidden = h.clone();
-            ppo.critic_hidden = h;
-        }
-    }
+    settings.override_with(&mut ppo, args.envs, args.network);
     if let Some(n) = args.iterations {
         settings.iterations = n;
     }

@@ -310,19 +310,10 @@ pub fn run(args: &TrainBenchArgs, json_out: bool) -> Result<Value, CliError> {
     let _ = super::backend_factory(&args.backend, "fast")?;
     let cfg = TaskConfig::load(&args.config).map_err(|e| CliError(e.to_string()))?;
     let (mut settings, mut ppo) = TrainSettings::from_config(&cfg)?;
-    if let Some(n) = args.envs {
-        if n == 0 {
-            return Err(CliError("--envs must be ≥ 1".into()));
-        }
-        settings.envs = n;
+    if args.envs == Some(0) {
+        return Err(CliError("--envs must be ≥ 1".into()));
     }
-    if let Some(net) = args.network {
-        settings.network = net;
-        if let Some(h) = net.hidden() {
-            ppo.actor_hidden = h.clone();
-            ppo.critic_hidden = h;
-        }
-    }
+    settings.override_with(&mut ppo, args.envs, args.network);
     if settings.envs * ppo.rollout < ppo.minibatches {
         return Err(CliError(format!(
             "--envs {}: {} samples per iteration for {} minibatches",
