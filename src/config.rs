@@ -35,10 +35,14 @@ use cojump_core::{CoreError, Model};
 use serde::{Deserialize, Serialize};
 
 /// The embedded presets: `(name, TOML text)`.
-pub const PRESETS: [(&str, &str); 8] = [
+pub const PRESETS: [(&str, &str); 9] = [
     (
         "aliengo-go1-base",
         include_str!("../configs/aliengo-go1-base.toml"),
+    ),
+    (
+        "aliengo-go1-initial-stage",
+        include_str!("../configs/aliengo-go1-initial-stage.toml"),
     ),
     (
         "paper-literal",

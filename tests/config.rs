@@ -101,7 +101,12 @@ fn differences(a: &TaskConfig, b: &TaskConfig) -> Vec<String> {
 #[test]
 fn derived_presets_change_only_what_they_state() {
     let load = |n: &str| TaskConfig::preset(n).unwrap();
-    let cases: [(&str, &str, &[&str]); 6] = [
+    let cases: [(&str, &str, &[&str]); 7] = [
+        (
+            "aliengo-go1-initial-stage",
+            "aliengo-go1-base",
+            &["curriculum.gravity.schedule.first"],
+        ),
         (
             "ablation-no-gravity-curriculum",
             "aliengo-go1-base",
