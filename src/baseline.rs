@@ -42,7 +42,6 @@
 
 use std::collections::VecDeque;
 
-use cojump_core::actuator::PdController;
 use cojump_core::backend::{BackendError, PhysicsBackend};
 use cojump_core::legs::LegMap;
 use cojump_core::spatial::{quaternion_xyzw_to_matrix, Vec3};
@@ -53,10 +52,9 @@ use cojump_core::task::observation::{
 };
 use cojump_core::task::phase::feet_in_contact;
 use cojump_core::Model;
-use cojump_native::NativeBackend;
 
 use crate::solo::{
-    start_episode, EnvOutputs, EpisodeSink, SingleRobotEnv, SingleRobotError, SoloVecEnv, Standing,
+    Body, EnvOutputs, EpisodeSink, Legs, SingleRobotEnv, SingleRobotError, SoloVecEnv, Standing,
 };
 use cojump_trainers::MultiAgentVecEnv;
 use serde::{Deserialize, Serialize};
@@ -308,15 +306,8 @@ struct Cmd {
 
 /// One baseline env.
 pub struct BaselineEnv {
-    backend: NativeBackend,
-    q0: Vec<f64>,
-    pd: PdController,
-    tau: Vec<f64>,
-    target: Vec<f64>,
-    action: [f64; 12],
+    body: Body,
     q_prev: [f64; 12],
-    steps: u64,
-    episode: u64,
     cmd: Cmd,
     js: JumpState,
     air_time: [f64; 4],
@@ -325,12 +316,10 @@ pub struct BaselineEnv {
 
 /// The robot-level constants every env reads.
 struct Consts {
-    map: LegMap,
-    stance: [f64; 12],
+    legs: Legs,
     limits: [(f64, f64); 12],
     stand: f64,
     weight: f64,
-    v0: usize,
     robot: RobotSettings,
     substeps: u32,
     dt: f64,
@@ -403,7 +392,7 @@ impl BaselineJump {
         settings.validate().map_err(BaselineError::Setup)?;
         let st = Standing::new(&model, settings.gravity, robot.kp, robot.kd)?;
         let limits: [(f64, f64); 12] = core::array::from_fn(|s| {
-            let l = &model.joints[st.map.joints[s]].limits;
+            let l = &model.joints[st.legs.map.joints[s]].limits;
             (l.lower, l.upper)
         });
         let idle = Cmd {
@@ -421,15 +410,8 @@ impl BaselineJump {
         let mut envs = Vec::with_capacity(num_envs);
         for _ in 0..num_envs {
             envs.push(BaselineEnv {
-                backend: NativeBackend::new(&st.scene)?,
-                q0: st.q0.clone(),
-                pd: st.pd.clone(),
-                tau: vec![0.0; 12],
-                target: st.target.clone(),
-                action: [0.0; 12],
+                body: Body::new(&st)?,
                 q_prev: [0.0; 12],
-                steps: 0,
-                episode: 0,
                 cmd: idle,
                 js: JumpState::default(),
                 air_time: [0.0; 4],
@@ -440,10 +422,8 @@ impl BaselineJump {
             k: Consts {
                 stand: st.q0[2],
                 weight: model.mass() * settings.gravity,
-                map: st.map,
-                stance: st.stance,
+                legs: st.legs,
                 limits,
-                v0: st.v0,
                 robot,
                 substeps,
                 dt,
@@ -609,13 +589,9 @@ impl SingleRobotEnv for BaselineEnv {
         index: usize,
         out: &mut EnvOutputs<EpisodeEnd>,
     ) -> Result<(), BackendError> {
-        let (q, mut rng) = start_episode(
-            &mut self.backend,
-            &self.q0,
-            &c.k.map,
-            c.s.init_noise,
-            (c.seed, index, &mut self.episode),
-        )?;
+        let (q, mut rng) = self
+            .body
+            .start(&c.k.legs, c.s.init_noise, (c.seed, index))?;
         let base = [q[0], q[1], q[2]];
         let rot = quaternion_xyzw_to_matrix([q[3], q[4], q[5], q[6]]);
         let yaw = heading(&rot);
@@ -659,11 +635,9 @@ impl SingleRobotEnv for BaselineEnv {
                 pad: no_target(),
             }
         };
-        self.action = [0.0; 12];
         for s in 0..12 {
-            self.q_prev[s] = q[c.k.map.idx_q[s]];
+            self.q_prev[s] = q[c.k.legs.map.idx_q[s]];
         }
-        self.steps = 0;
         self.js = JumpState {
             max_z: q[2],
             ..JumpState::default()
@@ -681,44 +655,38 @@ impl SingleRobotEnv for BaselineEnv {
         u: &[f32],
         out: &mut EnvOutputs<EpisodeEnd>,
     ) -> Result<(), BackendError> {
-        let prev = self.action;
+        let b = &mut self.body;
+        let prev = b.action;
         let raw: [f64; 12] =
             core::array::from_fn(|s| f64::from(u[s]).clamp(-c.k.action_clip, c.k.action_clip));
         match c.s.action_filter_hz {
-            Some(hz) => ActionFilter::new(hz, c.k.policy_dt()).apply(&mut self.action, &raw),
-            None => self.action = raw,
+            Some(hz) => ActionFilter::new(hz, c.k.policy_dt()).apply(&mut b.action, &raw),
+            None => b.action = raw,
         }
-        for s in 0..12 {
-            self.target[c.k.map.idx_v[s] - c.k.v0] =
-                c.k.stance[s] + c.k.robot.action_scale * self.action[s];
-        }
-        self.pd.target.copy_from_slice(&self.target);
+        b.hold_action(&c.k.legs, c.k.robot.action_scale);
         let (mut energy, mut torque2) = (0.0, 0.0);
         // Largest non-foot contact force over the substeps (an impact must not slip between
         // policy steps): trunk, hips and thighs (OmniNet's set); plus calves and board
         // (Atanassov's).
         let (mut hit_upper, mut hit_all) = (0.0f64, 0.0f64);
         for _ in 0..c.k.substeps {
-            self.pd
-                .torques(self.backend.q(0), self.backend.v(0), &mut self.tau);
-            self.backend.set_joint_torques(0, &self.tau)?;
-            self.backend.step(c.k.dt)?;
-            let v = self.backend.v(0);
-            for (k, t) in self.tau.iter().enumerate() {
-                energy += (t * v[c.k.v0 + k]).abs();
+            b.substep(c.k.dt)?;
+            let v = b.backend.v(0);
+            for (k, t) in b.tau.iter().enumerate() {
+                energy += (t * v[c.k.legs.v0 + k]).abs();
                 torque2 += t * t;
             }
-            let r = self.backend.contacts(0);
+            let r = b.backend.contacts(0);
             let upper = r.base.norm() + r.hips.norm() + r.thighs.norm();
             hit_upper = hit_upper.max(upper);
             hit_all = hit_all.max(upper + r.calves.norm() + r.board.norm());
         }
         energy /= f64::from(c.k.substeps);
         torque2 /= f64::from(c.k.substeps);
-        self.steps += 1;
+        b.steps += 1;
         let pdt = c.k.policy_dt();
-        let q = self.backend.q(0);
-        let v = self.backend.v(0);
+        let q = b.backend.q(0);
+        let v = b.backend.v(0);
         let quat = [q[3], q[4], q[5], q[6]];
         let g = projected_gravity(quat);
         let rot = quaternion_xyzw_to_matrix(quat);
@@ -726,7 +694,7 @@ impl SingleRobotEnv for BaselineEnv {
         let vw = rot * Vec3::new(v[0], v[1], v[2]);
         let wz = (rot * Vec3::new(v[3], v[4], v[5])).z;
         let (z, xy) = (q[2], [q[0], q[1]]);
-        let rep = self.backend.contacts(0);
+        let rep = b.backend.contacts(0);
         let raw = feet_in_contact(&rep.feet);
         // Atanassov's filter: in contact now or at the last step, so a one-step lift of a
         // foot is no flight.
@@ -743,9 +711,9 @@ impl SingleRobotEnv for BaselineEnv {
             .sum();
         let mut jq = [0.0; 12];
         for s in 0..12 {
-            jq[s] = q[c.k.map.idx_q[s]];
+            jq[s] = q[c.k.legs.map.idx_q[s]];
         }
-        let rate: f64 = (0..12).map(|s| (self.action[s] - prev[s]).powi(2)).sum();
+        let rate: f64 = (0..12).map(|s| (b.action[s] - prev[s]).powi(2)).sum();
         let motion: f64 = (0..12).map(|s| (jq[s] - self.q_prev[s]).powi(2)).sum();
         let limit_excess: f64 = (0..12)
             .map(|s| (jq[s] - c.k.limits[s].1).max(0.0) + (c.k.limits[s].0 - jq[s]).max(0.0))
@@ -780,7 +748,7 @@ impl SingleRobotEnv for BaselineEnv {
         let yaw_err = wrap_angle(js.landing_yaw - cmd.yaw);
         let yaw_now_err = wrap_angle(yaw - cmd.yaw);
         let rpy = roll_pitch_yaw(&rot);
-        let t = self.steps as f64 * pdt;
+        let t = b.steps as f64 * pdt;
         let tilt = (-g[2]).clamp(-1.0, 1.0).acos();
 
         let (terminated, reward_live) = match c.s.method {
@@ -912,15 +880,7 @@ impl SingleRobotEnv for BaselineEnv {
 
 impl BaselineEnv {
     fn observe(&self, c: &Baseline, obs: &mut [f32; OBS_DIM]) {
-        robot_observation(
-            self.backend.q(0),
-            self.backend.v(0),
-            &c.k.map,
-            &c.k.stance,
-            &self.action,
-            &self.cmd.obs,
-            &self.cmd.pad,
-            obs,
-        );
+        self.body
+            .observe(&c.k.legs, &self.cmd.obs, &self.cmd.pad, obs);
     }
 }

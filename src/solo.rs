@@ -68,14 +68,7 @@ impl Default for SoloSettings {
 
 /// One solo-jump env.
 pub struct SoloEnv {
-    backend: NativeBackend,
-    q0: Vec<f64>,
-    pd: PdController,
-    tau: Vec<f64>,
-    target: Vec<f64>,
-    action: [f64; 12],
-    steps: u64,
-    episode: u64,
+    body: Body,
     peak: f64,
 }
 
@@ -85,10 +78,8 @@ pub type SoloJump = SoloVecEnv<SoloEnv>;
 /// The solo jump's robot-level constants and metrics, shared by its envs.
 pub struct Solo {
     model: Model,
-    map: LegMap,
-    stance: [f64; 12],
+    legs: Legs,
     stand_height: f64,
-    v0: usize,
     settings: SoloSettings,
     seed: u64,
     peaks: Vec<f64>,
@@ -147,23 +138,14 @@ impl SoloJump {
         let mut envs = Vec::with_capacity(num_envs);
         for _ in 0..num_envs {
             envs.push(SoloEnv {
-                backend: NativeBackend::new(&st.scene)?,
-                q0: st.q0.clone(),
-                pd: st.pd.clone(),
-                tau: vec![0.0; 12],
-                target: st.target.clone(),
-                action: [0.0; 12],
-                steps: 0,
-                episode: 0,
+                body: Body::new(&st)?,
                 peak: 0.0,
             });
         }
         let task = Solo {
             stand_height: st.q0[2],
             model,
-            map: st.map,
-            stance: st.stance,
-            v0: st.v0,
+            legs: st.legs,
             settings,
             seed,
             peaks: Vec::new(),
@@ -201,15 +183,9 @@ impl SingleRobotEnv for SoloEnv {
         index: usize,
         out: &mut EnvOutputs<f64>,
     ) -> Result<(), BackendError> {
-        let (q, _) = start_episode(
-            &mut self.backend,
-            &self.q0,
-            &c.map,
-            c.settings.init_noise,
-            (c.seed, index, &mut self.episode),
-        )?;
-        self.action = [0.0; 12];
-        self.steps = 0;
+        let (q, _) = self
+            .body
+            .start(&c.legs, c.settings.init_noise, (c.seed, index))?;
         self.peak = q[2];
         self.observe(c, &mut out.obs);
         Ok(())
@@ -222,33 +198,29 @@ impl SingleRobotEnv for SoloEnv {
         u: &[f32],
         out: &mut EnvOutputs<f64>,
     ) -> Result<(), BackendError> {
-        let prev = self.action;
+        let b = &mut self.body;
+        let prev = b.action;
         for s in 0..12 {
-            self.action[s] = f64::from(u[s]).clamp(-100.0, 100.0);
-            self.target[c.map.idx_v[s] - c.v0] =
-                c.stance[s] + c.settings.action_scale * self.action[s];
+            b.action[s] = f64::from(u[s]).clamp(-100.0, 100.0);
         }
-        self.pd.target.copy_from_slice(&self.target);
+        b.hold_action(&c.legs, c.settings.action_scale);
         for _ in 0..SUBSTEPS {
-            self.pd
-                .torques(self.backend.q(0), self.backend.v(0), &mut self.tau);
-            self.backend.set_joint_torques(0, &self.tau)?;
-            self.backend.step(DT)?;
+            b.substep(DT)?;
         }
-        self.steps += 1;
-        let q = self.backend.q(0);
-        let v = self.backend.v(0);
+        b.steps += 1;
+        let q = b.backend.q(0);
+        let v = b.backend.v(0);
         let quat = [q[3], q[4], q[5], q[6]];
         let g = projected_gravity(quat);
         let rot = cojump_core::spatial::quaternion_xyzw_to_matrix(quat);
         let vz = (rot * Vec3::new(v[0], v[1], v[2])).z;
         let z = q[2];
         self.peak = self.peak.max(z);
-        let airborne = !feet_in_contact(&self.backend.contacts(0).feet)
+        let airborne = !feet_in_contact(&b.backend.contacts(0).feet)
             .iter()
             .any(|&c| c);
         let rate: f64 = (0..12)
-            .map(|s| (self.action[s] - prev[s]).powi(2))
+            .map(|s| (b.action[s] - prev[s]).powi(2))
             .sum::<f64>()
             / 12.0;
         out.reward = if airborne {
@@ -258,7 +230,7 @@ impl SingleRobotEnv for SoloEnv {
         } + c.settings.w_height * (z - c.stand_height).max(0.0)
             - c.settings.w_tilt * (1.0 + g[2])
             - c.settings.w_rate * rate;
-        let t = self.steps as f64 * SUBSTEPS as f64 * DT;
+        let t = b.steps as f64 * SUBSTEPS as f64 * DT;
         out.terminated = (t > 0.2 && z < 0.6 * c.stand_height) || g[2] > -0.5;
         out.truncated = !out.terminated && t >= c.settings.episode_length;
         out.ended = None;
@@ -278,15 +250,11 @@ impl SingleRobotEnv for SoloEnv {
 /// A quadruped standing on flat ground: what every single-robot env is built from.
 pub(crate) struct Standing {
     /// Its legs.
-    pub map: LegMap,
-    /// Standing joint angles, canonical leg order.
-    pub stance: [f64; 12],
+    pub legs: Legs,
     /// The robot standing alone on the ground.
     pub scene: cojump_core::backend::Scene,
     /// Its standing configuration.
     pub q0: Vec<f64>,
-    /// Velocity index of the first leg joint.
-    pub v0: usize,
     /// PD targets of the stance, model order.
     pub target: Vec<f64>,
     /// The PD holding the stance.
@@ -314,37 +282,119 @@ impl Standing {
         }
         let pd = PdController::new(model, kp, kd, &target).map_err(setup)?;
         Ok(Standing {
-            map,
-            stance,
+            legs: Legs { map, stance, v0 },
             scene,
             q0,
-            v0,
             target,
             pd,
         })
     }
 }
 
-/// Starts episode `*episode` of env `index` (and counts it): puts `backend`'s robot back at
-/// `q0` with uniform noise of ±`noise` rad on every leg joint (drawn in canonical leg order
-/// from the episode's stream) and at rest. Returns the configuration and the stream, for the
-/// episode's further draws.
-pub(crate) fn start_episode(
-    backend: &mut NativeBackend,
-    q0: &[f64],
-    map: &LegMap,
-    noise: f64,
-    (seed, index, episode): (u64, usize, &mut u64),
-) -> Result<(Vec<f64>, EpisodeRng), BackendError> {
-    let mut rng = EpisodeRng::new(seed, index as u64, *episode);
-    *episode += 1;
-    let mut q = q0.to_vec();
-    for s in 0..12 {
-        q[map.idx_q[s]] += rng.uniform(-noise, noise);
+/// A quadruped's leg joints as a single-robot env drives them.
+#[derive(Debug, Clone)]
+pub(crate) struct Legs {
+    /// Its legs.
+    pub map: LegMap,
+    /// Standing joint angles, canonical leg order.
+    pub stance: [f64; 12],
+    /// Velocity index of the first leg joint.
+    pub v0: usize,
+}
+
+/// One robot's physics, its legs held by PD around the stance: what [`SoloEnv`] and
+/// [`BaselineEnv`](crate::baseline::BaselineEnv) share of an env.
+pub(crate) struct Body {
+    /// The robot alone on the ground.
+    pub backend: NativeBackend,
+    q0: Vec<f64>,
+    pd: PdController,
+    /// The last substep's joint torques, model order from the first leg joint.
+    pub tau: Vec<f64>,
+    target: Vec<f64>,
+    /// The action held, canonical leg order (what the observation reports).
+    pub action: [f64; 12],
+    /// Policy steps of the episode.
+    pub steps: u64,
+    /// The next episode's index.
+    episode: u64,
+}
+
+impl Body {
+    /// A body standing as `st`, before its first episode.
+    pub(crate) fn new(st: &Standing) -> Result<Self, BackendError> {
+        Ok(Body {
+            backend: NativeBackend::new(&st.scene)?,
+            q0: st.q0.clone(),
+            pd: st.pd.clone(),
+            tau: vec![0.0; 12],
+            target: st.target.clone(),
+            action: [0.0; 12],
+            steps: 0,
+            episode: 0,
+        })
     }
-    let v = vec![0.0; q.len() - 1];
-    backend.set_state(0, &q, &v)?;
-    Ok((q, rng))
+
+    /// Starts the next episode of env `index` (and counts it): puts the robot back at its
+    /// standing configuration with uniform noise of ±`noise` rad on every leg joint (drawn in
+    /// canonical leg order from the episode's stream), at rest, with a zero action at step 0.
+    /// Returns the configuration and the stream, for the episode's further draws.
+    pub(crate) fn start(
+        &mut self,
+        legs: &Legs,
+        noise: f64,
+        (seed, index): (u64, usize),
+    ) -> Result<(Vec<f64>, EpisodeRng), BackendError> {
+        let mut rng = EpisodeRng::new(seed, index as u64, self.episode);
+        self.episode += 1;
+        let mut q = self.q0.to_vec();
+        for s in 0..12 {
+            q[legs.map.idx_q[s]] += rng.uniform(-noise, noise);
+        }
+        let v = vec![0.0; q.len() - 1];
+        self.backend.set_state(0, &q, &v)?;
+        self.action = [0.0; 12];
+        self.steps = 0;
+        Ok((q, rng))
+    }
+
+    /// Holds the leg joints at `q* = q̃ + scale · action` from now on.
+    pub(crate) fn hold_action(&mut self, legs: &Legs, scale: f64) {
+        for s in 0..12 {
+            self.target[legs.map.idx_v[s] - legs.v0] = legs.stance[s] + scale * self.action[s];
+        }
+        self.pd.target.copy_from_slice(&self.target);
+    }
+
+    /// One substep of `dt` s: the PD's torques (kept in `tau`), then the physics.
+    pub(crate) fn substep(&mut self, dt: f64) -> Result<(), BackendError> {
+        self.pd
+            .torques(self.backend.q(0), self.backend.v(0), &mut self.tau);
+        self.backend.set_joint_torques(0, &self.tau)?;
+        self.backend.step(dt)?;
+        Ok(())
+    }
+
+    /// The robot's observation with command `cmd` and target object `target`
+    /// ([`robot_observation`]).
+    pub(crate) fn observe(
+        &self,
+        legs: &Legs,
+        cmd: &Command,
+        target: &TargetObject,
+        obs: &mut [f32; OBS_DIM],
+    ) {
+        robot_observation(
+            self.backend.q(0),
+            self.backend.v(0),
+            &legs.map,
+            &legs.stance,
+            &self.action,
+            cmd,
+            target,
+            obs,
+        );
+    }
 }
 
 impl SoloEnv {
@@ -358,16 +408,7 @@ impl SoloEnv {
             position: [0.0; 3],
             size: [0.0; 3],
         };
-        robot_observation(
-            self.backend.q(0),
-            self.backend.v(0),
-            &c.map,
-            &c.stance,
-            &self.action,
-            &cmd,
-            &target,
-            obs,
-        );
+        self.body.observe(&c.legs, &cmd, &target, obs);
     }
 }
 
