@@ -300,16 +300,7 @@ impl<B: PhysicsBackend + Send> CojumpTraining<B> {
             })
             .collect();
         let params = *self.venv.task_params();
-        let replays: Vec<Replay<'_>> = self
-            .logs
-            .iter()
-            .zip(&zeros)
-            .map(|(log, a)| Replay {
-                episode: log.episode,
-                params: log.params,
-                actions: a,
-            })
-            .collect();
+        let replays = replay_batch(self.logs.iter().map(|l| (l.episode, l.params)), &zeros);
         match self.venv.replay(&replays) {
             Ok(_) => {}
             Err(VecEnvError::ReplayEnded { .. }) => {
@@ -504,16 +495,7 @@ impl<B: PhysicsBackend + Send> CojumpTraining<B> {
             logs.push(actions);
         }
 
-        let replays: Vec<Replay<'_>> = fl
-            .envs
-            .iter()
-            .zip(&logs)
-            .map(|(r, a)| Replay {
-                episode: r.episode,
-                params: r.params,
-                actions: a,
-            })
-            .collect();
+        let replays = replay_batch(fl.envs.iter().map(|r| (r.episode, r.params)), &logs);
         match self.venv.replay(&replays) {
             Ok(_) => {}
             Err(VecEnvError::ReplayEnded { index, step }) => {
@@ -549,6 +531,22 @@ impl<B: PhysicsBackend + Send> CojumpTraining<B> {
         self.summary = EpisodeSummary::default();
         Ok(())
     }
+}
+
+/// One [`Replay`] per env: its episode and task parameters from `starts`, its actions from
+/// `actions`.
+fn replay_batch<'a>(
+    starts: impl Iterator<Item = (u64, TaskParams)>,
+    actions: &'a [Vec<[f32; ACTION_DIM]>],
+) -> Vec<Replay<'a>> {
+    starts
+        .zip(actions)
+        .map(|((episode, params), a)| Replay {
+            episode,
+            params,
+            actions: a,
+        })
+        .collect()
 }
 
 /// SplitMix64's finaliser: a well-mixed 64-bit hash of `x`.

@@ -123,63 +123,95 @@ impl std::error::Error for VecEnvError {
     }
 }
 
-/// The per-env results of one [`VecEnv::step`] or [`VecEnv::reset_all`], preallocated once
-/// (every vector has one entry per env). See the [module docs](self) for what an
-/// auto-reset env's entries hold.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BatchOutput {
-    /// Robot L's observations (after an auto-reset: the new episode's first).
-    pub obs_l: Vec<[f32; OBS_DIM]>,
-    /// Robot J's observations (after an auto-reset: the new episode's first).
-    pub obs_j: Vec<[f32; OBS_DIM]>,
-    /// Critic states (after an auto-reset: the new episode's first).
-    pub state: Vec<[f32; STATE_DIM]>,
-    /// Robot L's rewards of this step (0 after [`VecEnv::reset_all`]).
-    pub reward_l: Vec<f64>,
-    /// Robot J's rewards of this step (0 after [`VecEnv::reset_all`]).
-    pub reward_j: Vec<f64>,
-    /// Failure endings of this step.
-    pub terminated: Vec<bool>,
-    /// Time-out endings of this step.
-    pub truncated: Vec<bool>,
-    /// This step's weighted reward terms `[Robot L, Robot J]` (zeros after a reset), whose
-    /// sums are `reward_l` and `reward_j`.
-    pub terms: Vec<[RewardTerms; 2]>,
-    /// Robot J's (latched) success of the episode this step belonged to.
-    pub success: Vec<bool>,
-    /// The finished episode's metrics, `Some` exactly where the episode ended this step.
-    pub metrics: Vec<Option<EpisodeMetrics>>,
-    /// The finished episode's last Robot L observation, `Some` where it ended this step.
-    pub final_obs_l: Vec<Option<[f32; OBS_DIM]>>,
-    /// The finished episode's last Robot J observation, `Some` where it ended this step.
-    pub final_obs_j: Vec<Option<[f32; OBS_DIM]>>,
-    /// The finished episode's last critic state, `Some` where it ended this step.
-    pub final_state: Vec<Option<[f32; STATE_DIM]>>,
-    /// The finished episode's per-term reward sums `[Robot L, Robot J]`, `Some` where it
-    /// ended this step.
-    pub final_terms: Vec<Option<[RewardTerms; 2]>>,
+/// Declares [`BatchOutput`] (a `Vec` per field, one entry per env) and `Slot` (one env's
+/// `&mut` to each entry, for the parallel loop) from one list of fields, each with its value
+/// in a fresh batch: the two structs, the batch's construction and `Slot::clear` then cannot
+/// drift apart when a field is added.
+macro_rules! batch_output {
+    (
+        $(#[$meta:meta])*
+        pub struct BatchOutput {
+            $($(#[$doc:meta])* $field:ident: $ty:ty = $fresh:expr,)*
+        }
+    ) => {
+        $(#[$meta])*
+        pub struct BatchOutput {
+            $($(#[$doc])* pub $field: Vec<$ty>,)*
+        }
+
+        /// Mutable references to one env's entries of a [`BatchOutput`].
+        struct Slot<'a> {
+            $($field: &'a mut $ty,)*
+        }
+
+        impl BatchOutput {
+            fn new(n: usize) -> Self {
+                BatchOutput {
+                    $($field: vec![$fresh; n],)*
+                }
+            }
+
+            /// One env's view, for the parallel loop.
+            fn slots(&mut self) -> Vec<Slot<'_>> {
+                let n = self.len();
+                $(let mut $field = self.$field.iter_mut();)*
+                (0..n)
+                    .map(|_| Slot {
+                        $($field: $field.next().expect("one entry per env"),)*
+                    })
+                    .collect()
+            }
+        }
+
+        impl Slot<'_> {
+            /// Sets every entry to its value in a fresh batch.
+            fn clear(&mut self) {
+                $(*self.$field = $fresh;)*
+            }
+        }
+    };
+}
+
+batch_output! {
+    /// The per-env results of one [`VecEnv::step`] or [`VecEnv::reset_all`], preallocated once
+    /// (every vector has one entry per env). See the [module docs](self) for what an
+    /// auto-reset env's entries hold.
+    #[derive(Debug, Clone, PartialEq)]
+    pub struct BatchOutput {
+        /// Robot L's observations (after an auto-reset: the new episode's first).
+        obs_l: [f32; OBS_DIM] = [0.0; OBS_DIM],
+        /// Robot J's observations (after an auto-reset: the new episode's first).
+        obs_j: [f32; OBS_DIM] = [0.0; OBS_DIM],
+        /// Critic states (after an auto-reset: the new episode's first).
+        state: [f32; STATE_DIM] = [0.0; STATE_DIM],
+        /// Robot L's rewards of this step (0 after [`VecEnv::reset_all`]).
+        reward_l: f64 = 0.0,
+        /// Robot J's rewards of this step (0 after [`VecEnv::reset_all`]).
+        reward_j: f64 = 0.0,
+        /// Failure endings of this step.
+        terminated: bool = false,
+        /// Time-out endings of this step.
+        truncated: bool = false,
+        /// This step's weighted reward terms `[Robot L, Robot J]` (zeros after a reset), whose
+        /// sums are `reward_l` and `reward_j`.
+        terms: [RewardTerms; 2] = [RewardTerms::default(); 2],
+        /// Robot J's (latched) success of the episode this step belonged to.
+        success: bool = false,
+        /// The finished episode's metrics, `Some` exactly where the episode ended this step.
+        metrics: Option<EpisodeMetrics> = None,
+        /// The finished episode's last Robot L observation, `Some` where it ended this step.
+        final_obs_l: Option<[f32; OBS_DIM]> = None,
+        /// The finished episode's last Robot J observation, `Some` where it ended this step.
+        final_obs_j: Option<[f32; OBS_DIM]> = None,
+        /// The finished episode's last critic state, `Some` where it ended this step.
+        final_state: Option<[f32; STATE_DIM]> = None,
+        /// The finished episode's per-term reward sums `[Robot L, Robot J]`, `Some` where it
+        /// ended this step.
+        final_terms: Option<[RewardTerms; 2]> = None,
+    }
 }
 
 impl BatchOutput {
-    fn new(n: usize) -> Self {
-        BatchOutput {
-            obs_l: vec![[0.0; OBS_DIM]; n],
-            obs_j: vec![[0.0; OBS_DIM]; n],
-            state: vec![[0.0; STATE_DIM]; n],
-            reward_l: vec![0.0; n],
-            reward_j: vec![0.0; n],
-            terminated: vec![false; n],
-            truncated: vec![false; n],
-            terms: vec![[RewardTerms::default(); 2]; n],
-            success: vec![false; n],
-            metrics: vec![None; n],
-            final_obs_l: vec![None; n],
-            final_obs_j: vec![None; n],
-            final_state: vec![None; n],
-            final_terms: vec![None; n],
-        }
-    }
-
     /// The number of envs.
     pub fn len(&self) -> usize {
         self.obs_l.len()
@@ -194,115 +226,26 @@ impl BatchOutput {
     pub fn done(&self, i: usize) -> bool {
         self.terminated[i] || self.truncated[i]
     }
-
-    /// One env's view, for the parallel loop.
-    fn slots(&mut self) -> Vec<Slot<'_>> {
-        let mut out = Vec::with_capacity(self.len());
-        let it = self
-            .obs_l
-            .iter_mut()
-            .zip(self.obs_j.iter_mut())
-            .zip(self.state.iter_mut())
-            .zip(self.reward_l.iter_mut())
-            .zip(self.reward_j.iter_mut())
-            .zip(self.terminated.iter_mut())
-            .zip(self.truncated.iter_mut())
-            .zip(self.success.iter_mut())
-            .zip(self.metrics.iter_mut())
-            .zip(self.final_obs_l.iter_mut())
-            .zip(self.final_obs_j.iter_mut())
-            .zip(self.final_state.iter_mut())
-            .zip(self.final_terms.iter_mut())
-            .zip(self.terms.iter_mut());
-        for (
-            (
-                (
-                    (
-                        (
-                            (
-                                (
-                                    (
-                                        (
-                                            ((((obs_l, obs_j), state), reward_l), reward_j),
-                                            terminated,
-                                        ),
-                                        truncated,
-                                    ),
-                                    success,
-                                ),
-                                metrics,
-                            ),
-                            final_obs_l,
-                        ),
-                        final_obs_j,
-                    ),
-                    final_state,
-                ),
-                final_terms,
-            ),
-            terms,
-        ) in it
-        {
-            out.push(Slot {
-                obs_l,
-                obs_j,
-                state,
-                reward_l,
-                reward_j,
-                terminated,
-                truncated,
-                success,
-                metrics,
-                final_obs_l,
-                final_obs_j,
-                final_state,
-                final_terms,
-                terms,
-            });
-        }
-        out
-    }
 }
 
-/// Mutable references to one env's entries of a [`BatchOutput`].
-struct Slot<'a> {
-    obs_l: &'a mut [f32; OBS_DIM],
-    obs_j: &'a mut [f32; OBS_DIM],
-    state: &'a mut [f32; STATE_DIM],
-    reward_l: &'a mut f64,
-    reward_j: &'a mut f64,
-    terminated: &'a mut bool,
-    truncated: &'a mut bool,
-    success: &'a mut bool,
-    metrics: &'a mut Option<EpisodeMetrics>,
-    final_obs_l: &'a mut Option<[f32; OBS_DIM]>,
-    final_obs_j: &'a mut Option<[f32; OBS_DIM]>,
-    final_state: &'a mut Option<[f32; STATE_DIM]>,
-    final_terms: &'a mut Option<[RewardTerms; 2]>,
-    terms: &'a mut [RewardTerms; 2],
-}
+/// An env's observations `(Robot L, Robot J, critic state)`, as [`CojumpEnv::reset`] gives them.
+type Observations = ([f32; OBS_DIM], [f32; OBS_DIM], [f32; STATE_DIM]);
 
 impl Slot<'_> {
+    fn write_obs(&mut self, (obs_l, obs_j, state): Observations) {
+        *self.obs_l = obs_l;
+        *self.obs_j = obs_j;
+        *self.state = state;
+    }
+
     fn write_reset<B: PhysicsBackend>(
         &mut self,
         env: &mut CojumpEnv<B>,
         params: &TaskParams,
     ) -> Result<(), EnvError> {
-        let (ol, oj, s) = env.reset(params)?;
-        *self.obs_l = ol;
-        *self.obs_j = oj;
-        *self.state = s;
-        *self.reward_l = 0.0;
-        *self.reward_j = 0.0;
-        *self.terminated = false;
-        *self.truncated = false;
-        *self.success = false;
-        *self.metrics = None;
-        *self.final_obs_l = None;
-        *self.final_obs_j = None;
-        *self.final_state = None;
-        *self.final_terms = None;
-        *self.terms = [RewardTerms::default(); 2];
+        let obs = env.reset(params)?;
+        self.clear();
+        self.write_obs(obs);
         Ok(())
     }
 
@@ -321,24 +264,17 @@ impl Slot<'_> {
         *self.terms = [out.terms_l, out.terms_j];
         *self.success = out.success;
         *self.metrics = out.metrics;
-        if out.terminated || out.truncated {
-            *self.final_obs_l = Some(out.obs_l);
-            *self.final_obs_j = Some(out.obs_j);
-            *self.final_state = Some(out.state);
-            *self.final_terms = out.episode_terms;
-            let (ol, oj, s) = env.reset(params)?;
-            *self.obs_l = ol;
-            *self.obs_j = oj;
-            *self.state = s;
+        let done = out.terminated || out.truncated;
+        *self.final_obs_l = done.then_some(out.obs_l);
+        *self.final_obs_j = done.then_some(out.obs_j);
+        *self.final_state = done.then_some(out.state);
+        *self.final_terms = if done { out.episode_terms } else { None };
+        let obs = if done {
+            env.reset(params)?
         } else {
-            *self.obs_l = out.obs_l;
-            *self.obs_j = out.obs_j;
-            *self.state = out.state;
-            *self.final_obs_l = None;
-            *self.final_obs_j = None;
-            *self.final_state = None;
-            *self.final_terms = None;
-        }
+            (out.obs_l, out.obs_j, out.state)
+        };
+        self.write_obs(obs);
         Ok(())
     }
 }
@@ -390,15 +326,8 @@ impl VecEnv<NativeBackend> {
         seed: u64,
         num_threads: usize,
     ) -> Result<Self, VecEnvError> {
-        Self::with_factory(
-            launcher,
-            jumper,
-            settings,
-            num_envs,
-            seed,
-            num_threads,
-            native_factory,
-        )
+        let new = native_factory;
+        Self::with_factory(launcher, jumper, settings, num_envs, seed, num_threads, new)
     }
 }
 
@@ -479,23 +408,36 @@ impl<B: PhysicsBackend + Send> VecEnv<B> {
         &self.output
     }
 
-    /// Stores `params` as the current task parameters and resets every env with them.
-    /// Observations are the new episodes' first; rewards 0, flags false, metrics `None`.
-    pub fn reset_all(&mut self, params: &TaskParams) -> Result<&BatchOutput, VecEnvError> {
-        self.params = *params;
-        let params = &self.params;
+    /// Runs `f` on every env with its slot of the batch and its item of `per_env`, in
+    /// parallel on the pool, then reports the lowest-index error.
+    fn for_each_env<I, F>(&mut self, per_env: I, f: F) -> Result<(), VecEnvError>
+    where
+        I: IndexedParallelIterator,
+        F: Fn(&mut CojumpEnv<B>, &mut Slot<'_>, I::Item) -> Result<(), EnvError> + Sync + Send,
+    {
         let mut slots = self.output.slots();
         self.pool.install(|| {
             self.envs
                 .par_iter_mut()
                 .zip(slots.par_iter_mut())
                 .zip(self.errors.par_iter_mut())
-                .for_each(|((env, slot), err)| {
-                    *err = slot.write_reset(env, params).err();
+                .zip(per_env)
+                .for_each(|(((env, slot), err), item)| {
+                    *err = f(env, slot, item).err();
                 });
         });
         drop(slots);
-        self.first_error()?;
+        self.first_error()
+    }
+
+    /// Stores `params` as the current task parameters and resets every env with them.
+    /// Observations are the new episodes' first; rewards 0, flags false, metrics `None`.
+    pub fn reset_all(&mut self, params: &TaskParams) -> Result<&BatchOutput, VecEnvError> {
+        self.params = *params;
+        let n = self.envs.len();
+        self.for_each_env(rayon::iter::repeat_n(params, n), |env, slot, params| {
+            slot.write_reset(env, params)
+        })?;
         Ok(&self.output)
     }
 
@@ -516,20 +458,11 @@ impl<B: PhysicsBackend + Send> VecEnv<B> {
                 });
             }
         }
-        let params = &self.params;
-        let mut slots = self.output.slots();
-        self.pool.install(|| {
-            self.envs
-                .par_iter_mut()
-                .zip(slots.par_iter_mut())
-                .zip(self.errors.par_iter_mut())
-                .zip(actions_l.par_iter().zip(actions_j.par_iter()))
-                .for_each(|(((env, slot), err), (ul, uj))| {
-                    *err = slot.write_step(env, params, ul, uj).err();
-                });
-        });
-        drop(slots);
-        self.first_error()?;
+        let params = self.params;
+        self.for_each_env(
+            actions_l.par_iter().zip(actions_j.par_iter()),
+            |env, slot, (ul, uj)| slot.write_step(env, &params, ul, uj),
+        )?;
         Ok(&self.output)
     }
 
@@ -561,31 +494,21 @@ impl<B: PhysicsBackend + Send> VecEnv<B> {
             });
         }
         let mut ended: Vec<Option<usize>> = vec![None; episodes.len()];
-        let mut slots = self.output.slots();
-        self.pool.install(|| {
-            self.envs
-                .par_iter_mut()
-                .zip(slots.par_iter_mut())
-                .zip(self.errors.par_iter_mut())
-                .zip(episodes.par_iter().zip(ended.par_iter_mut()))
-                .for_each(|(((env, slot), err), (r, end))| {
-                    env.set_next_episode(r.episode);
-                    let mut run = || -> Result<(), EnvError> {
-                        slot.write_reset(env, &r.params)?;
-                        for (k, step) in r.actions.chunks_exact(2).enumerate() {
-                            slot.write_step(env, &r.params, &step[0], &step[1])?;
-                            if *slot.terminated || *slot.truncated {
-                                *end = Some(k);
-                                break;
-                            }
-                        }
-                        Ok(())
-                    };
-                    *err = run().err();
-                });
-        });
-        drop(slots);
-        self.first_error()?;
+        self.for_each_env(
+            episodes.par_iter().zip(ended.par_iter_mut()),
+            |env, slot, (r, end)| {
+                env.set_next_episode(r.episode);
+                slot.write_reset(env, &r.params)?;
+                for (k, step) in r.actions.chunks_exact(2).enumerate() {
+                    slot.write_step(env, &r.params, &step[0], &step[1])?;
+                    if *slot.terminated || *slot.truncated {
+                        *end = Some(k);
+                        break;
+                    }
+                }
+                Ok(())
+            },
+        )?;
         if let Some((index, step)) = ended
             .iter()
             .enumerate()
