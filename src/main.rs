@@ -57,6 +57,47 @@ impl PolicyArgs {
     }
 }
 
+/// What `replay` writes.
+#[derive(clap::Args)]
+struct ReplayOutputs {
+    /// The page (HTML), written atomically.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// A video of the page at 30 fps (headless Chromium + ffmpeg; .mp4 is H.264).
+    #[arg(long)]
+    video: Option<PathBuf>,
+    /// A folder for the video's frames as PNGs (frame00000.png, …).
+    #[arg(long)]
+    frames: Option<PathBuf>,
+    /// One PNG of the page at --at.
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// Time of the screenshot, s (default: the middle of Robot J's flight).
+    #[arg(long)]
+    at: Option<f64>,
+    /// The episode as a PNG: base heights and phases, rewards, joint torques.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Size of frames and screenshots, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720")]
+    size: String,
+}
+
+impl ReplayOutputs {
+    /// The outputs, `--size` parsed.
+    fn parse(self) -> Result<cli::replay::Outputs, CliError> {
+        Ok(cli::replay::Outputs {
+            out: self.out,
+            video: self.video,
+            frames: self.frames,
+            screenshot: self.screenshot,
+            at: self.at,
+            plot: self.plot,
+            size: cli::replay::parse_size(&self.size)?,
+        })
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Describe a robot model; with --states, evaluate its dynamics at each state (JSON).
@@ -87,43 +128,7 @@ enum Command {
         solver: String,
     },
     /// Train MAPPO on a task config (default: the Aliengo–Go1 base preset); Ctrl-C saves.
-    Train {
-        /// Config file, or the name of an embedded preset (see configs/).
-        #[arg(long, default_value = cojump::config::DEFAULT_PRESET)]
-        config: String,
-        /// Physics backend.
-        #[arg(long, default_value = "native")]
-        backend: String,
-        /// Parallel envs (overrides train.envs).
-        #[arg(long)]
-        envs: Option<usize>,
-        /// Network sizes: paper ([512, 512, 256, 128]), cpu ([256, 128, 64]) or custom
-        /// (train.ppo.*_hidden); overrides train.network.
-        #[arg(long)]
-        network: Option<cli::train::Network>,
-        /// Threads for the envs and the matmuls.
-        #[arg(long, default_value_t = 2)]
-        threads: usize,
-        /// Run directory (default runs/<config>-seed<S>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Total iterations (overrides train.iterations).
-        #[arg(long)]
-        iterations: Option<u64>,
-        /// Continue the run in this directory.
-        #[arg(long, conflicts_with = "init_from")]
-        resume: Option<PathBuf>,
-        /// Start a new run from another run's networks and normalisers (the paper's
-        /// fine-tuning: e.g. --config aliengo-go2-finetune --init-from runs/<base run>).
-        #[arg(long)]
-        init_from: Option<PathBuf>,
-        /// Seed of envs, networks and sampling.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// No per-iteration progress lines.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Train(cli::train::TrainArgs),
     /// Evaluate on the full task: the paper's comparison-table columns. Either a MAPPO run
     /// (--checkpoint) or two solo baseline runs (--launcher and --jumper, from `cojump
     /// baseline`) run together without communication.
@@ -178,35 +183,7 @@ enum Command {
     /// Train one robot alone with a single-agent baseline (the paper's Table I): Atanassov
     /// et al.'s curriculum-based jumping or OmniNet. Evaluate two such runs together with
     /// `cojump eval --launcher DIR --jumper DIR`.
-    Baseline {
-        /// atanassov or omninet.
-        #[arg(long)]
-        method: String,
-        /// launcher or jumper.
-        #[arg(long)]
-        robot: String,
-        /// Task config whose robot, gains and action scale it trains with.
-        #[arg(long, default_value = cojump::config::DEFAULT_PRESET)]
-        config: String,
-        /// Parallel envs.
-        #[arg(long, default_value_t = 64)]
-        envs: usize,
-        /// Threads.
-        #[arg(long, default_value_t = 2)]
-        threads: usize,
-        /// Iterations (24 steps per env each).
-        #[arg(long, default_value_t = 500)]
-        iterations: u64,
-        /// Run directory (default runs/baseline-<method>-<robot>-seed<S>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Seed.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// No per-iteration progress lines.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Baseline(cli::baseline::BaselineArgs),
     /// Export a run's actors and normalisers for deployment (launcher.cjpol, jumper.cjpol,
     /// policy.json; with --onnx also launcher.onnx, jumper.onnx).
     Export {
@@ -290,27 +267,8 @@ enum Command {
         /// Physics backend.
         #[arg(long, default_value = "native")]
         backend: String,
-        /// The page (HTML), written atomically.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// A video of the page at 30 fps (headless Chromium + ffmpeg; .mp4 is H.264).
-        #[arg(long)]
-        video: Option<PathBuf>,
-        /// A folder for the video's frames as PNGs (frame00000.png, …).
-        #[arg(long)]
-        frames: Option<PathBuf>,
-        /// One PNG of the page at --at.
-        #[arg(long)]
-        screenshot: Option<PathBuf>,
-        /// Time of the screenshot, s (default: the middle of Robot J's flight).
-        #[arg(long)]
-        at: Option<f64>,
-        /// The episode as a PNG: base heights and phases, rewards, joint torques.
-        #[arg(long)]
-        plot: Option<PathBuf>,
-        /// Size of frames and screenshots, WIDTHxHEIGHT.
-        #[arg(long, default_value = "1280x720")]
-        size: String,
+        #[command(flatten)]
+        outputs: ReplayOutputs,
     },
     /// Robot J's base trajectories towards several targets (every --yaw × --height) in one
     /// PNG, the same episode otherwise.
@@ -410,32 +368,8 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             );
             Ok(None)
         }
-        Command::Train {
-            config,
-            backend,
-            envs,
-            network,
-            threads,
-            out,
-            iterations,
-            resume,
-            init_from,
-            seed,
-            quiet,
-        } => {
-            native_only(&backend)?;
-            let args = cli::train::TrainArgs {
-                config,
-                envs,
-                network,
-                threads,
-                out,
-                iterations,
-                resume,
-                init_from,
-                seed,
-                quiet,
-            };
+        Command::Train(args) => {
+            native_only(&args.backend)?;
             cli::train::train(&args).map(|_| None)
         }
         Command::Eval {
@@ -487,30 +421,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
                 };
             Ok(json.then_some(doc))
         }
-        Command::Baseline {
-            method,
-            robot,
-            config,
-            envs,
-            threads,
-            iterations,
-            out,
-            seed,
-            quiet,
-        } => {
-            let args = cli::baseline::BaselineArgs {
-                method,
-                robot,
-                config,
-                envs,
-                threads,
-                iterations,
-                out,
-                seed,
-                quiet,
-            };
-            cli::baseline::train_baseline(&args).map(Some)
-        }
+        Command::Baseline(args) => cli::baseline::train_baseline(&args).map(Some),
         Command::Export {
             checkpoint,
             out,
@@ -579,23 +490,9 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             yaw,
             stage,
             backend,
-            out,
-            video,
-            frames,
-            screenshot,
-            at,
-            plot,
-            size,
+            outputs,
         } => {
-            let outs = cli::replay::Outputs {
-                out,
-                video,
-                frames,
-                screenshot,
-                at,
-                plot,
-                size: cli::replay::parse_size(&size)?,
-            };
+            let outs = outputs.parse()?;
             let mut src = source.load()?;
             let spec = cli::replay::EpisodeSpec {
                 seed,

@@ -123,6 +123,27 @@ pub(crate) fn draw_err<E: std::fmt::Display>(png: &Path) -> impl Fn(E) -> CliErr
     move |e| CliError(format!("{}: drawing: {e}", png.display()))
 }
 
+/// A panel's axis: `f64` values.
+type F64 = plotters::coord::types::RangedCoordf64;
+
+/// Draws a panel's grid and axes: five y labels, `ylabel`, and `xlabel` (the bottom panel's)
+/// under the x axis, in the plots' fonts; the caller has set the x labels.
+pub(crate) fn draw_mesh<DB: DrawingBackend>(
+    mesh: &mut plotters::chart::MeshStyle<'_, '_, F64, F64, DB>,
+    ylabel: &str,
+    xlabel: Option<&str>,
+    png: &Path,
+) -> Result<(), CliError> {
+    mesh.y_labels(5)
+        .y_desc(ylabel)
+        .label_style(("sans-serif", 13).into_font())
+        .axis_desc_style(("sans-serif", 14).into_font());
+    if let Some(x) = xlabel {
+        mesh.x_desc(x);
+    }
+    mesh.draw().map_err(draw_err(png))
+}
+
 /// Draws `chart`'s series legend in the one style of every plot (upper left, on a light box).
 pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
@@ -293,16 +314,8 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
             .map_err(&de)?
             .set_secondary_coord(xr.clone(), yr2);
         let mut mesh = chart.configure_mesh();
-        mesh.x_labels(8)
-            .y_labels(5)
-            .x_label_formatter(&xlabel)
-            .y_desc(ylabel)
-            .label_style(("sans-serif", 13).into_font())
-            .axis_desc_style(("sans-serif", 14).into_font());
-        if last {
-            mesh.x_desc("samples");
-        }
-        mesh.draw().map_err(&de)?;
+        mesh.x_labels(8).x_label_formatter(&xlabel);
+        draw_mesh(&mut mesh, ylabel, last.then_some("samples"), path)?;
         if !sec.is_empty() {
             chart
                 .configure_secondary_axes()

@@ -29,26 +29,35 @@ const CHECKPOINT: &str = "checkpoint.safetensors";
 const SETTINGS: &str = "baseline.json";
 const POLICY: &str = "policy.cjpol";
 
-/// What `cojump baseline` was asked.
-#[derive(Debug, Clone)]
+/// What `cojump baseline` was asked (its command-line flags).
+#[derive(Debug, Clone, clap::Args)]
 pub struct BaselineArgs {
-    /// `atanassov` or `omninet`.
+    /// atanassov or omninet.
+    #[arg(long)]
     pub method: String,
-    /// `launcher` or `jumper`.
+    /// launcher or jumper.
+    #[arg(long)]
     pub robot: String,
-    /// Task config (robots, gains, action scales, policy rate).
+    /// Task config whose robot, gains and action scale it trains with.
+    #[arg(long, default_value = crate::config::DEFAULT_PRESET)]
     pub config: String,
     /// Parallel envs.
+    #[arg(long, default_value_t = 64)]
     pub envs: usize,
     /// Threads.
+    #[arg(long, default_value_t = 2)]
     pub threads: usize,
-    /// Iterations.
+    /// Iterations (24 steps per env each).
+    #[arg(long, default_value_t = 500)]
     pub iterations: u64,
-    /// Run directory.
+    /// Run directory (default runs/baseline-<method>-<robot>-seed<S>).
+    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Seed.
+    #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// No per-iteration lines.
+    /// No per-iteration progress lines.
+    #[arg(long)]
     pub quiet: bool,
 }
 

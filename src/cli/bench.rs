@@ -502,48 +502,53 @@ pub fn backend_factory(backend: &str, solver: &str) -> Result<BackendFactory, Cl
             }))
         }
         #[cfg(feature = "mujoco")]
-        "mujoco" => {
-            if solver != "fast" {
-                return Err(CliError(format!(
-                    "--solver {solver}: applies to the native backend only (MuJoCo uses its own)"
-                )));
-            }
-            Ok(Box::new(|scene: &Scene| {
-                let b = cojump_mujoco::MujocoBackend::new(scene)
-                    .map_err(|e| CliError(format!("mujoco: {e}")))?;
-                Ok(Box::new(b) as Box<dyn PhysicsBackend>)
-            }))
-        }
-        #[cfg(not(feature = "mujoco"))]
-        "mujoco" => Err(CliError(
-            "--backend mujoco: this binary was built without the MuJoCo backend; build it with \
-             `eval \"$(bash scripts/setup-mujoco.sh)\" && cargo build --release --features mujoco`"
-                .into(),
-        )),
+        "mujoco" => own_solver("mujoco", solver, cojump_mujoco::MujocoBackend::new),
         #[cfg(feature = "rapier")]
-        "rapier" => {
-            if solver != "fast" {
-                return Err(CliError(format!(
-                    "--solver {solver}: applies to the native backend only (rapier uses its own)"
-                )));
-            }
-            Ok(Box::new(|scene: &Scene| {
-                let b = cojump_rapier::RapierBackend::new(scene)
-                    .map_err(|e| CliError(format!("rapier: {e}")))?;
-                Ok(Box::new(b) as Box<dyn PhysicsBackend>)
-            }))
-        }
-        #[cfg(not(feature = "rapier"))]
-        "rapier" => Err(CliError(
-            "--backend rapier: this binary was built without the rapier backend; build it with \
-             `cargo build --release --features rapier`"
-                .into(),
-        )),
-        other => Err(CliError(format!(
-            "--backend {other}: not available in this build (built: {})",
-            built_backends()
-        ))),
+        "rapier" => own_solver("rapier", solver, cojump_rapier::RapierBackend::new),
+        other => Err(match OPTIONAL.iter().find(|b| b.0 == other) {
+            // An optional backend this binary was built without (a built one matched above).
+            Some((name, label, build)) => CliError(format!(
+                "--backend {name}: this binary was built without the {label} backend; build it \
+                 with `{build}`"
+            )),
+            None => super::unbuilt_backend(other, ""),
+        }),
     }
+}
+
+/// The backends behind a cargo feature: name, name in messages, how to build them in.
+const OPTIONAL: [(&str, &str, &str); 2] = [
+    (
+        "mujoco",
+        "MuJoCo",
+        "eval \"$(bash scripts/setup-mujoco.sh)\" && cargo build --release --features mujoco",
+    ),
+    (
+        "rapier",
+        "rapier",
+        "cargo build --release --features rapier",
+    ),
+];
+
+/// The factory of the optional backend `name` (see [`OPTIONAL`]), which brings its own contact
+/// solver: any `--solver` but the default `fast` is refused, and its construction errors are
+/// prefixed with `name`.
+#[cfg(any(feature = "mujoco", feature = "rapier"))]
+fn own_solver<B, F>(name: &'static str, solver: &str, new: F) -> Result<BackendFactory, CliError>
+where
+    B: PhysicsBackend + 'static,
+    F: Fn(&Scene) -> Result<B, cojump_core::backend::BackendError> + 'static,
+{
+    let label = OPTIONAL.iter().find(|b| b.0 == name).map_or(name, |b| b.1);
+    if solver != "fast" {
+        return Err(CliError(format!(
+            "--solver {solver}: applies to the native backend only ({label} uses its own)"
+        )));
+    }
+    Ok(Box::new(move |scene: &Scene| {
+        let b = new(scene).map_err(|e| CliError(format!("{name}: {e}")))?;
+        Ok(Box::new(b) as Box<dyn PhysicsBackend>)
+    }))
 }
 
 /// The backends compiled into this binary, comma-separated.

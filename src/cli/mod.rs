@@ -1,6 +1,58 @@
 //! The `cojump` command-line tool's subcommands. Each returns a typed error that `main`
 //! prints as one line.
 
+/// Evaluates `$body` with `$f` bound to the constructor (`fn(&Scene) -> Result<B,
+/// BackendError>`) of the physics backend named `$backend`, for each built backend: every
+/// backend is its own type, so `$body` (typically a call of a function generic over the
+/// backend) is compiled once per backend. Any other name gives `Err(`[`unbuilt_backend`]`)`,
+/// with `$hint` (default empty) after the list of built backends.
+#[cfg(feature = "native")]
+macro_rules! with_backend {
+    ($backend:expr, |$f:ident| $body:expr) => {
+        with_backend!($backend, "", |$f| $body)
+    };
+    ($backend:expr, $hint:expr, |$f:ident| $body:expr) => {
+        match $backend {
+            "native" => {
+                let $f = cojump_native::NativeBackend::new;
+                $body
+            }
+            #[cfg(feature = "mujoco")]
+            "mujoco" => {
+                let $f = cojump_mujoco::MujocoBackend::new;
+                $body
+            }
+            #[cfg(feature = "rapier")]
+            "rapier" => {
+                let $f = cojump_rapier::RapierBackend::new;
+                $body
+            }
+            other => Err($crate::cli::unbuilt_backend(other, $hint)),
+        }
+    };
+}
+
+/// Implements `FromStr` for the enum `$ty` of flag `--$flag`'s values, named by the string
+/// literals: any other string is refused with `--$flag must be a, b or c, got "…"`.
+#[cfg(feature = "native")]
+macro_rules! flag_values {
+    ($ty:ident, $flag:literal, $($name:literal => $variant:ident),+ $(,)?) => {
+        impl std::str::FromStr for $ty {
+            type Err = $crate::cli::CliError;
+            fn from_str(s: &str) -> Result<Self, $crate::cli::CliError> {
+                match s {
+                    $($name => Ok($ty::$variant),)+
+                    _ => Err($crate::cli::CliError(format!(
+                        "--{} must be {}, got {s:?}",
+                        $flag,
+                        $crate::cli::one_of(&[$($name),+])
+                    ))),
+                }
+            }
+        }
+    };
+}
+
 #[cfg(feature = "native")]
 pub mod baseline;
 pub mod bench;
@@ -27,6 +79,24 @@ impl fmt::Display for CliError {
 }
 
 impl std::error::Error for CliError {}
+
+/// `names` as a list in a sentence: `a`, `a or b`, `a, b or c`.
+pub fn one_of(names: &[&str]) -> String {
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        Some((last, _)) => last.to_string(),
+        None => String::new(),
+    }
+}
+
+/// `--backend NAME` names no backend of this build: the error lists the built ones
+/// ([`bench::built_backends`]), then `hint`.
+pub fn unbuilt_backend(name: &str, hint: &str) -> CliError {
+    CliError(format!(
+        "--backend {name}: not available in this build (built: {}{hint})",
+        bench::built_backends()
+    ))
+}
 
 impl From<cojump_core::CoreError> for CliError {
     fn from(e: cojump_core::CoreError) -> Self {

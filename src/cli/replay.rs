@@ -24,7 +24,7 @@ use cojump_core::backend::{BackendError, PhysicsBackend, Scene};
 use cojump_core::curriculum::TaskParams;
 use cojump_core::policy::{MlpPolicy, Policy};
 use cojump_core::randomization::EpisodeRng;
-use cojump_core::task::observation::{ACTION_DIM, OBS_DIM};
+use cojump_core::task::observation::ACTION_DIM;
 use serde_json::{json, Value};
 
 use super::rollout::{scripted_action, FixedPolicy, Stage};
@@ -36,32 +36,6 @@ use crate::replay::{
     build_env, env_err, page, plot, resimulate, ContactPoints, EpisodePicker, Recorder, Replay,
     SetOrder, Source,
 };
-
-/// Runs `$body` with `$f` bound to the constructor of the backend named `$backend`.
-macro_rules! with_backend {
-    ($backend:expr, |$f:ident| $body:expr) => {
-        match $backend {
-            "native" => {
-                let $f = cojump_native::NativeBackend::new;
-                $body
-            }
-            #[cfg(feature = "mujoco")]
-            "mujoco" => {
-                let $f = cojump_mujoco::MujocoBackend::new;
-                $body
-            }
-            #[cfg(feature = "rapier")]
-            "rapier" => {
-                let $f = cojump_rapier::RapierBackend::new;
-                $body
-            }
-            other => Err(CliError(format!(
-                "--backend {other}: not available in this build (built: {})",
-                super::bench::built_backends()
-            ))),
-        }
-    };
-}
 
 /// What drives the robots.
 #[derive(Debug)]
@@ -84,19 +58,6 @@ pub struct Loaded {
     /// The task parameters where a run's curricula are (`--stage current`), when the source
     /// records them.
     pub current: Option<TaskParams>,
-}
-
-fn check_sizes(path: &Path, pols: &[MlpPolicy; 2]) -> Result<(), CliError> {
-    for (name, p) in ["launcher", "jumper"].iter().zip(pols) {
-        if p.sizes().first() != Some(&OBS_DIM) || p.sizes().last() != Some(&ACTION_DIM) {
-            return Err(CliError(format!(
-                "{}: {name} policy maps {:?}, expected {OBS_DIM} → … → {ACTION_DIM}",
-                path.display(),
-                p.sizes()
-            )));
-        }
-    }
-    Ok(())
 }
 
 /// The policies of a `cojump export` folder, checked against `cfg`: both `.cjpol` files, and
@@ -158,7 +119,7 @@ pub fn load_exported(dir: &Path, cfg: &TaskConfig) -> Result<[MlpPolicy; 2], Cli
     let pols: [MlpPolicy; 2] = pols
         .try_into()
         .map_err(|_| CliError("two policies expected".into()))?;
-    check_sizes(dir, &pols)?;
+    super::train::check_sizes(dir, &pols)?;
     Ok(pols)
 }
 

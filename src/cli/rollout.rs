@@ -29,19 +29,7 @@ pub enum FixedPolicy {
     Scripted,
 }
 
-impl std::str::FromStr for FixedPolicy {
-    type Err = CliError;
-    fn from_str(s: &str) -> Result<Self, CliError> {
-        match s {
-            "zero" => Ok(FixedPolicy::Zero),
-            "random" => Ok(FixedPolicy::Random),
-            "scripted" => Ok(FixedPolicy::Scripted),
-            _ => Err(CliError(format!(
-                "--policy must be zero, random or scripted, got {s:?}"
-            ))),
-        }
-    }
-}
+flag_values!(FixedPolicy, "policy", "zero" => Zero, "random" => Random, "scripted" => Scripted);
 
 /// Which task parameters the episodes run under.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,19 +42,7 @@ pub enum Stage {
     Current,
 }
 
-impl std::str::FromStr for Stage {
-    type Err = CliError;
-    fn from_str(s: &str) -> Result<Self, CliError> {
-        match s {
-            "initial" => Ok(Stage::Initial),
-            "final" => Ok(Stage::Final),
-            "current" => Ok(Stage::Current),
-            _ => Err(CliError(format!(
-                "--stage must be initial, final or current, got {s:?}"
-            ))),
-        }
-    }
-}
+flag_values!(Stage, "stage", "initial" => Initial, "final" => Final, "current" => Current);
 
 /// The task parameters of `stage` under `curricula` ([`Stage::Current`] needs a run: an error
 /// here).

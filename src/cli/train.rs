@@ -72,19 +72,7 @@ impl Network {
     }
 }
 
-impl std::str::FromStr for Network {
-    type Err = CliError;
-    fn from_str(s: &str) -> Result<Self, CliError> {
-        match s {
-            "paper" => Ok(Network::Paper),
-            "cpu" => Ok(Network::Cpu),
-            "custom" => Ok(Network::Custom),
-            _ => Err(CliError(format!(
-                "--network must be paper, cpu or custom, got {s:?}"
-            ))),
-        }
-    }
-}
+flag_values!(Network, "network", "paper" => Paper, "cpu" => Cpu, "custom" => Custom);
 
 impl Default for TrainSettings {
     fn default() -> Self {
@@ -162,28 +150,43 @@ impl TrainSettings {
     }
 }
 
-/// Options of `cojump train`.
-#[derive(Debug, Clone)]
+/// Options of `cojump train` (its command-line flags).
+#[derive(Debug, Clone, clap::Args)]
 pub struct TrainArgs {
-    /// Config file or preset.
+    /// Config file, or the name of an embedded preset (see configs/).
+    #[arg(long, default_value = crate::config::DEFAULT_PRESET)]
     pub config: String,
-    /// Override of `train.envs`.
+    /// Physics backend.
+    #[arg(long, default_value = "native")]
+    pub backend: String,
+    /// Parallel envs (overrides train.envs).
+    #[arg(long)]
     pub envs: Option<usize>,
-    /// Override of `train.network`.
+    /// Network sizes: paper ([512, 512, 256, 128]), cpu ([256, 128, 64]) or custom
+    /// (train.ppo.*_hidden); overrides train.network.
+    #[arg(long)]
     pub network: Option<Network>,
-    /// Env threads (and matmul threads).
+    /// Threads for the envs and the matmuls.
+    #[arg(long, default_value_t = 2)]
     pub threads: usize,
-    /// Run directory.
+    /// Run directory (default runs/<config>-seed<S>).
+    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Override of `train.iterations` (total, counting resumed ones).
+    /// Total iterations (overrides train.iterations).
+    #[arg(long)]
     pub iterations: Option<u64>,
-    /// Resume from this run directory.
+    /// Continue the run in this directory.
+    #[arg(long, conflicts_with = "init_from")]
     pub resume: Option<PathBuf>,
-    /// Start a new run from this run directory's networks and scalers (fine-tuning).
+    /// Start a new run from another run's networks and normalisers (the paper's
+    /// fine-tuning: e.g. --config aliengo-go2-finetune --init-from runs/<base run>).
+    #[arg(long)]
     pub init_from: Option<PathBuf>,
-    /// Seed (envs, networks, sampling).
+    /// Seed of envs, networks and sampling.
+    #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Print nothing per iteration.
+    /// No per-iteration progress lines.
+    #[arg(long)]
     pub quiet: bool,
 }
 
@@ -526,18 +529,29 @@ fn load_run(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2], Value), CliError>
             p.len()
         ))
     })?;
-    for (name, p) in ["launcher", "jumper"].iter().zip(&pols) {
-        if p.sizes().first() != Some(&cojump_core::task::observation::OBS_DIM)
-            || p.sizes().last() != Some(&ACTION_DIM)
-        {
-            return Err(CliError(format!(
-                "{}: {name} policy maps {:?}, expected 52 → … → 12",
-                path.display(),
-                p.sizes()
-            )));
-        }
-    }
+    check_sizes(&path, &pols)?;
     Ok((cfg, pols, extra))
+}
+
+/// Refuses a policy `what` (a file, a robot) that does not map an observation to an action:
+/// `WHAT maps [sizes], expected 52 → … → 12`.
+fn check_policy_sizes(what: std::fmt::Arguments<'_>, p: &MlpPolicy) -> Result<(), CliError> {
+    use cojump_core::task::observation::OBS_DIM;
+    if p.sizes().first() != Some(&OBS_DIM) || p.sizes().last() != Some(&ACTION_DIM) {
+        return Err(CliError(format!(
+            "{what} maps {:?}, expected {OBS_DIM} → … → {ACTION_DIM}",
+            p.sizes()
+        )));
+    }
+    Ok(())
+}
+
+/// [`check_policy_sizes`] of the launcher and jumper policies read from `path`.
+pub(crate) fn check_sizes(path: &Path, pols: &[MlpPolicy; 2]) -> Result<(), CliError> {
+    for (name, p) in ["launcher", "jumper"].iter().zip(pols) {
+        check_policy_sizes(format_args!("{}: {name} policy", path.display()), p)?;
+    }
+    Ok(())
 }
 
 /// A baseline's Robot L command in the Co-jump scene: its solo in-place jump (see
@@ -793,20 +807,11 @@ pub fn evaluate(
             picker: picker.as_deref_mut(),
             seed,
         };
-        let got = match backend {
-            "native" => on.run(cojump_native::NativeBackend::new)?,
-            #[cfg(feature = "mujoco")]
-            "mujoco" => on.run(cojump_mujoco::MujocoBackend::new)?,
-            #[cfg(feature = "rapier")]
-            "rapier" => on.run(cojump_rapier::RapierBackend::new)?,
-            other => {
-                return Err(CliError(format!(
-                    "--backend {other}: not available in this build (built: {}; MuJoCo needs \
-                     --features mujoco, rapier --features rapier)",
-                    super::bench::built_backends()
-                )))
-            }
-        };
+        let got = with_backend!(
+            backend,
+            "; MuJoCo needs --features mujoco, rapier --features rapier",
+            |new| on.run(new)
+        )?;
         per_seed.push(Aggregate::from_episodes(&got));
     }
     Ok((Aggregate::over_seeds(&per_seed), per_seed))
@@ -947,15 +952,7 @@ pub fn load_source(
         let bytes = std::fs::read(&p).map_err(|e| CliError(format!("{}: {e}", p.display())))?;
         let pol =
             MlpPolicy::from_bytes(&bytes).map_err(|e| CliError(format!("{}: {e}", p.display())))?;
-        if pol.sizes().first() != Some(&cojump_core::task::observation::OBS_DIM)
-            || pol.sizes().last() != Some(&ACTION_DIM)
-        {
-            return Err(CliError(format!(
-                "{}: maps {:?}, expected 52 → … → 12",
-                p.display(),
-                pol.sizes()
-            )));
-        }
+        check_policy_sizes(format_args!("{}:", p.display()), &pol)?;
         Ok(pol)
     };
     let pols = [read("launcher")?, read("jumper")?];

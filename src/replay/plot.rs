@@ -11,7 +11,7 @@ use plotters::prelude::*;
 
 use super::Replay;
 use crate::cli::CliError;
-use crate::plot::{draw_err, draw_legend, write_png_atomic, y_range};
+use crate::plot::{draw_err, draw_legend, draw_mesh, write_png_atomic, y_range};
 
 const LAUNCHER: RGBColor = RGBColor(31, 119, 180);
 const JUMPER: RGBColor = RGBColor(214, 39, 40);
@@ -186,15 +186,8 @@ fn draw_episode(replay: &Replay, path: &Path) -> Result<(), CliError> {
         );
         chart.draw_series(bands).map_err(&de)?;
         let mut mesh = chart.configure_mesh();
-        mesh.x_labels(10)
-            .y_labels(5)
-            .y_desc(ylabel)
-            .label_style(("sans-serif", 13).into_font())
-            .axis_desc_style(("sans-serif", 14).into_font());
-        if last {
-            mesh.x_desc("time (s)");
-        }
-        mesh.draw().map_err(&de)?;
+        mesh.x_labels(10);
+        draw_mesh(&mut mesh, ylabel, last.then_some("time (s)"), path)?;
         let legend = lines.len() <= 4;
         for (pts, name, style) in lines {
             let series = chart

@@ -35,7 +35,7 @@ use serde_json::{json, Value};
 use super::super::train::{Network, TrainSettings};
 use super::super::CliError;
 use super::timed::{timed_factory, PhysicsClock};
-use super::{alloc, built_backends, median, random_scene, run_interleaved};
+use super::{alloc, median, random_scene, run_interleaved};
 use crate::config::TaskConfig;
 use crate::train::CojumpTraining;
 use crate::vec_env::VecEnv;
@@ -234,53 +234,6 @@ where
     Ok((t, memory))
 }
 
-/// One loop on the backend named `backend`.
-fn time_loop_on(
-    backend: &str,
-    cfg: &TaskConfig,
-    settings: &TrainSettings,
-    ppo: &PpoConfig,
-    threads: usize,
-    iterations: u64,
-    seed: u64,
-) -> Result<(LoopTiming, Option<Memory>), CliError> {
-    match backend {
-        "native" => time_loop(
-            cfg,
-            settings,
-            ppo,
-            threads,
-            iterations,
-            seed,
-            cojump_native::NativeBackend::new,
-        ),
-        #[cfg(feature = "mujoco")]
-        "mujoco" => time_loop(
-            cfg,
-            settings,
-            ppo,
-            threads,
-            iterations,
-            seed,
-            cojump_mujoco::MujocoBackend::new,
-        ),
-        #[cfg(feature = "rapier")]
-        "rapier" => time_loop(
-            cfg,
-            settings,
-            ppo,
-            threads,
-            iterations,
-            seed,
-            cojump_rapier::RapierBackend::new,
-        ),
-        other => Err(CliError(format!(
-            "--backend {other}: not available in this build (built: {})",
-            built_backends()
-        ))),
-    }
-}
-
 /// Runs `cojump bench --train` and returns its JSON document (and prints tables unless
 /// `json_out`). Keys: `config`, `backend`, `network`, `hidden`, `envs`, `rollout`,
 /// `iterations`, `samples_per_iteration`; `loops` (one per thread count: `threads`,
@@ -341,15 +294,15 @@ pub fn run(args: &TrainBenchArgs, json_out: bool) -> Result<Value, CliError> {
     let mut loops = Vec::new();
     let mut memory = None;
     for &th in &args.threads {
-        let (t, m) = time_loop_on(
-            &args.backend,
+        let (t, m) = with_backend!(args.backend.as_str(), |new| time_loop(
             &cfg,
             &settings,
             &ppo,
             th,
             args.iterations,
             args.seed,
-        )?;
+            new
+        ))?;
         memory = memory.or(m);
         loops.push(t);
     }
