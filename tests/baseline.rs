@@ -188,7 +188,7 @@ fn baseline_train_then_eval_together() {
     let root = common::scratch("baseline", "cli");
     let (l, j) = (root.join("l"), root.join("j"));
     for (robot, d, method) in [("launcher", &l, "atanassov"), ("jumper", &j, "omninet")] {
-        let (code, out, err) = cojump(&[
+        let last = common::cojump_json(&[
             "baseline",
             "--method",
             method,
@@ -204,8 +204,6 @@ fn baseline_train_then_eval_together() {
             "--out",
             d.to_str().unwrap(),
         ]);
-        assert_eq!(code, 0, "{err}");
-        let last: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
         assert_eq!(last["iteration"], 2);
         for f in [
             "config.toml",
@@ -249,24 +247,7 @@ fn baseline_train_then_eval_together() {
     ]);
     assert_eq!(code, 2);
     assert!(err.contains("already holds a baseline run"), "{err}");
-    let (code, out, err) = cojump(&[
-        "eval",
-        "--launcher",
-        ls,
-        "--jumper",
-        js,
-        "--episodes",
-        "2",
-        "--seeds",
-        "2",
-        "--threads",
-        "1",
-        "--height",
-        "0.9",
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let doc: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    let doc = common::eval_small(&["--launcher", ls, "--jumper", js, "--height", "0.9"]);
     assert_eq!(doc["method"], "atanassov + omninet");
     assert_eq!(doc["target_height_max"], 0.9);
     assert_eq!(doc["per_seed"].as_array().unwrap().len(), 2);

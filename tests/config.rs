@@ -184,68 +184,28 @@ fn refused(text: &str) -> String {
     }
 }
 
+/// `tests/fixtures/bad-configs.toml`.
+#[derive(serde::Deserialize)]
+struct Cases {
+    case: Vec<Case>,
+}
+
+/// A config text that must be refused, the key path and the reason its error must name.
+#[derive(serde::Deserialize)]
+struct Case {
+    text: String,
+    key: String,
+    reason: String,
+}
+
 #[test]
 fn bad_configs_are_refused_with_the_key_path_and_reason() {
-    let cases: [(&str, &str, &str); 14] = [
-        (
-            "[env.jumper]\nkpp = 3.0\n",
-            "env.jumper.kpp",
-            "unknown field",
-        ),
-        ("[env.jumper]\nkp = -3.0\n", "env.jumper", "≥ 0"),
-        (
-            "[env.jumper]\nkp = \"stiff\"\n",
-            "env.jumper.kp",
-            "invalid type",
-        ),
-        ("[env]\nsubsteps = 0\n", "env.substeps", "≥ 1"),
-        (
-            "[env.randomization.kp_gain]\nmin = 1.2\nmax = 1.1\n",
-            "env.randomization.kp_gain",
-            "min 1.2 > max 1.1",
-        ),
-        (
-            "[env.randomization.static_friction]\nmin = -0.5\nmax = 1.0\n",
-            "env.randomization.static_friction",
-            "≥ 0",
-        ),
-        (
-            "[env.success]\nepisode_length = -1.0\n",
-            "env.success.episode_length",
-            "positive",
-        ),
-        (
-            "[curriculum.gravity]\nclock = \"thresholds\"\nvalues = [9.81]\n",
-            "curriculum.gravity.values",
-            "one value per stage",
-        ),
-        (
-            "[curriculum.target.schedule]\nmin_success_rate = 1.5\n",
-            "curriculum.target.schedule.min_success_rate",
-            "[0, 1]",
-        ),
-        (
-            "[env.reward.options]\npitch_deadband = -1.0\n",
-            "env.reward.options.pitch_deadband",
-            "≥ 0",
-        ),
-        (
-            "[curriculum.target]\nyaw_max_deg = 400.0\n",
-            "curriculum.target.yaw_max_deg",
-            "[0, 180]",
-        ),
-        ("[robots]\nlauncher = \"go1\"\n", "robots.launcher", "board"),
-        (
-            "[robots]\njumper = \"atlas\"\n",
-            "robots.jumper",
-            "neither an embedded robot",
-        ),
-        ("colour = \"blue\"\n", "colour", "unknown field"),
-    ];
-    for (text, key, reason) in cases {
+    let cases: Cases = toml::from_str(include_str!("fixtures/bad-configs.toml")).unwrap();
+    assert_eq!(cases.case.len(), 14);
+    for Case { text, key, reason } in &cases.case {
         let msg = refused(text);
         assert!(
-            msg.contains(&format!(": {key}: ")) && msg.contains(reason),
+            msg.contains(&format!(": {key}: ")) && msg.contains(reason.as_str()),
             "{text:?} gave {msg:?}, want key {key} and {reason:?}"
         );
     }

@@ -14,26 +14,13 @@ use std::process::Command;
 use cojump::core::policy::{MlpPolicy, Policy as _};
 use cojump_testkit::cli;
 use cojump_testkit::rng::Rng;
-use common::cojump;
+use common::{cojump, s};
 use serde_json::{json, Value};
 
 const TOL: f32 = 1e-5;
 
-const TINY: &str = r#"
-name = "tiny-onnx"
-extends = "aliengo-go1-base"
-
-[env.success]
-episode_length = 0.5
-
-[train]
-envs = 2
-
-[train.ppo]
-actor_hidden = [8]
-critic_hidden = [8]
-rollout = 4
-"#;
+/// The tiny export config `python/tests/test_policy_onnx.py` trains too.
+const TINY: &str = include_str!("fixtures/tiny-export.toml");
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -207,29 +194,12 @@ fn export_onnx_writes_one_model_per_actor() {
     let cfg = d.join("tiny.toml");
     std::fs::write(&cfg, TINY).unwrap();
     let (run, exp) = (d.join("run"), d.join("exp"));
-    let (code, _, err) = cojump(&[
-        "train",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--iterations",
-        "1",
-        "--out",
-        run.to_str().unwrap(),
-        "--threads",
-        "1",
-        "--quiet",
-    ]);
+    let (code, _, err) = common::train(&cfg, &run, &["--iterations", "1", "--quiet"]);
     assert_eq!(code, 0, "{err}");
 
     // Without --onnx: no ONNX files.
     let export = |extra: &[&str]| {
-        let mut args = vec![
-            "export",
-            "--checkpoint",
-            run.to_str().unwrap(),
-            "--out",
-            exp.to_str().unwrap(),
-        ];
+        let mut args = vec!["export", "--checkpoint", s(&run), "--out", s(&exp)];
         args.extend(extra);
         cojump(&args)
     };

@@ -9,15 +9,11 @@ use std::process::Command;
 mod common;
 
 use cojump::replay::{page, Replay};
-use common::{cojump, TINY};
+use common::{cojump, s};
 use serde_json::Value;
 
 fn dir(name: &str) -> PathBuf {
     common::scratch("replay", name)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 fn read_replay(p: &Path) -> Replay {
@@ -42,21 +38,12 @@ fn png_size(p: &Path) -> (u32, u32) {
 
 /// A one-iteration run of the tiny config in `d/run`.
 fn tiny_run(d: &Path) -> PathBuf {
-    let cfg = d.join("tiny.toml");
-    std::fs::write(&cfg, TINY).unwrap();
     let run = d.join("run");
-    let (code, _, err) = cojump(&[
-        "train",
-        "--config",
-        s(&cfg),
-        "--iterations",
-        "1",
-        "--out",
-        s(&run),
-        "--threads",
-        "1",
-        "--quiet",
-    ]);
+    let (code, _, err) = common::train(
+        &common::tiny_config(d),
+        &run,
+        &["--iterations", "1", "--quiet"],
+    );
     assert_eq!(code, 0, "{err}");
     run
 }
@@ -66,17 +53,7 @@ fn the_scripted_jump_page_embeds_the_episode_and_nothing_else() {
     let d = dir("scripted");
     let html = d.join("jump.html");
     let png = d.join("jump.png");
-    let (code, out, err) = cojump(&[
-        "replay",
-        "--policy",
-        "scripted",
-        "--out",
-        s(&html),
-        "--plot",
-        s(&png),
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
+    let v = common::replay_json(&["--policy", "scripted", "--out", s(&html), "--plot", s(&png)]);
     let text = std::fs::read_to_string(&html).unwrap();
     assert_eq!(v["page_bytes"].as_u64().unwrap() as usize, text.len());
     // Self-contained: no URL, no external script, style or image.
@@ -167,23 +144,35 @@ fn the_scripted_jump_page_embeds_the_episode_and_nothing_else() {
 fn a_checkpoints_replay_is_its_eval_episode() {
     let d = dir("eval");
     let run = tiny_run(&d);
+    // `eval ARGS… --episodes 3 --threads 1 --replay REPS --json`: the pages it wrote.
+    let eval_pages = |args: &[&str], reps: &Path| {
+        let mut all = vec!["eval", "--episodes", "3", "--threads", "1", "--json"];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["--replay", s(reps)]);
+        let (code, _, err) = cojump(&all);
+        assert_eq!(code, 0, "{err}");
+        listing(reps)
+    };
+    // `replay --checkpoint RUN --seed SEED --episode EP --episodes 3 EXTRA… --out OUT`: its
+    // episode.
+    let replay_of = |seed: &str, ep: &str, out: &Path, extra: &[&str]| {
+        let mut all = vec![
+            "replay",
+            "--checkpoint",
+            s(&run),
+            "--seed",
+            seed,
+            "--episode",
+            ep,
+        ];
+        all.extend_from_slice(&["--episodes", "3", "--out", s(out)]);
+        all.extend_from_slice(extra);
+        let (code, _, err) = cojump(&all);
+        assert_eq!(code, 0, "{err}");
+        read_replay(out)
+    };
     let reps = d.join("replays");
-    let (code, _, err) = cojump(&[
-        "eval",
-        "--checkpoint",
-        s(&run),
-        "--episodes",
-        "3",
-        "--seeds",
-        "2",
-        "--threads",
-        "1",
-        "--replay",
-        s(&reps),
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let files = listing(&reps);
+    let files = eval_pages(&["--checkpoint", s(&run), "--seeds", "2"], &reps);
     assert!(!files.is_empty() && files.len() <= 4, "{files:?}");
     // Each seed's first failure (or success) is its lowest-index one of that kind.
     for seed in 0..2 {
@@ -204,22 +193,7 @@ fn a_checkpoints_replay_is_its_eval_episode() {
         let (seed, ep) = (&parts[0][4..], &parts[1][7..]);
         let logged = read_replay(&reps.join(f));
         assert_eq!(logged.meta.success, parts[2] == "success");
-        let out = d.join(format!("r-{f}"));
-        let (code, _, err) = cojump(&[
-            "replay",
-            "--checkpoint",
-            s(&run),
-            "--seed",
-            seed,
-            "--episode",
-            ep,
-            "--episodes",
-            "3",
-            "--out",
-            s(&out),
-        ]);
-        assert_eq!(code, 0, "{err}");
-        let again = read_replay(&out);
+        let again = replay_of(seed, ep, &d.join(format!("r-{f}")), &[]);
         assert_eq!(again.frames, logged.frames, "{f}");
         assert_eq!(again.scene, logged.scene, "{f}");
         assert_eq!(again.meta.end, logged.meta.end, "{f}");
@@ -252,48 +226,21 @@ fn a_checkpoints_replay_is_its_eval_episode() {
 
     // Seeds from --first-seed and --stage current: eval's pages are still replay's episodes.
     let reps2 = d.join("replays-seed3");
-    let (code, _, err) = cojump(&[
-        "eval",
-        "--policy",
-        s(&exp),
-        "--episodes",
-        "3",
-        "--seeds",
-        "1",
-        "--first-seed",
-        "3",
-        "--stage",
-        "current",
-        "--threads",
-        "1",
-        "--replay",
-        s(&reps2),
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let files = listing(&reps2);
+    let current = ["--stage", "current"];
+    let files = eval_pages(
+        &[
+            &["--policy", s(&exp), "--seeds", "1", "--first-seed", "3"],
+            &current[..],
+        ]
+        .concat(),
+        &reps2,
+    );
     assert!(!files.is_empty() && files.len() <= 2, "{files:?}");
     for f in &files {
         assert!(f.starts_with("seed3-episode"), "{f}");
         let ep = f.split('-').nth(1).unwrap().trim_start_matches("episode");
-        let out = d.join(format!("r3-{f}"));
-        let (code, _, err) = cojump(&[
-            "replay",
-            "--checkpoint",
-            s(&run),
-            "--seed",
-            "3",
-            "--episode",
-            ep,
-            "--episodes",
-            "3",
-            "--stage",
-            "current",
-            "--out",
-            s(&out),
-        ]);
-        assert_eq!(code, 0, "{err}");
-        let (logged, again) = (read_replay(&reps2.join(f)), read_replay(&out));
+        let again = replay_of("3", ep, &d.join(format!("r3-{f}")), &current);
+        let logged = read_replay(&reps2.join(f));
         assert_eq!(again.frames, logged.frames, "{f}");
         assert_eq!(again.scene, logged.scene, "{f}");
     }
@@ -401,7 +348,7 @@ fn rollout_replays_are_its_episodes() {
 fn trajectories_pin_each_target_and_plot_them() {
     let d = dir("traj");
     let png = d.join("t.png");
-    let (code, out, err) = cojump(&[
+    let v = common::cojump_json(&[
         "trajectories",
         "--policy",
         "scripted",
@@ -412,8 +359,6 @@ fn trajectories_pin_each_target_and_plot_them() {
         "--out",
         s(&png),
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
     let rows = v["targets"].as_array().unwrap();
     assert_eq!(rows.len(), 6);
     for r in rows {

@@ -11,8 +11,6 @@ use std::time::Duration;
 mod common;
 
 use cojump::replay::browser;
-use common::cojump;
-use serde_json::Value;
 
 fn required() -> bool {
     std::env::var("COJUMP_REQUIRE_BROWSER").is_ok_and(|v| v == "1")
@@ -108,15 +106,7 @@ fn the_page_shows_both_robots_at_rest_and_in_flight() {
     };
     let d = common::scratch("replay-browser", "page");
     let page = d.join("jump.html");
-    let (code, out, err) = cojump(&[
-        "replay",
-        "--policy",
-        "scripted",
-        "--out",
-        page.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
+    let v = common::replay_json(&["--policy", "scripted", "--out", common::s(&page)]);
     let takeoff = v["takeoff"].as_f64().expect("the scripted jump takes off");
     let mid = match v["touchdown"].as_f64() {
         Some(td) => 0.5 * (takeoff + td),
@@ -177,8 +167,7 @@ fn frames_and_video_render_at_30_fps() {
     let frames = d.join("frames");
     let video = d.join("jump.mp4");
     let shot = d.join("shot.png");
-    let (code, out, err) = cojump(&[
-        "replay",
+    let v = common::replay_json(&[
         "--policy",
         "zero",
         "--config",
@@ -194,8 +183,6 @@ fn frames_and_video_render_at_30_fps() {
         "--size",
         "640x360",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
     let end = v["duration"].as_f64().unwrap();
     let n = (end * 30.0 + 1e-9).floor() as usize + 1;
     assert_eq!(v["video_frames"].as_u64(), Some(n as u64));

@@ -151,26 +151,24 @@ fn restore_refuses_mismatched_checkpoints() {
         "{e}"
     );
 
-    let mut bad = ck.clone();
-    bad.in_flight.as_mut().unwrap().envs[1].steps += 1;
-    let e = refused(&cfg, 2, 5, bad);
+    // The checkpoint with `edit` applied to its episodes in flight, refused.
+    let corrupted = |edit: fn(&mut EnvCheckpoint)| {
+        let mut bad = ck.clone();
+        edit(&mut bad);
+        refused(&cfg, 2, 5, bad)
+    };
+    let e = corrupted(|c| c.in_flight.as_mut().unwrap().envs[1].steps += 1);
     assert!(
         matches!(&e, TrainingEnvError::CheckpointCorrupt { env: 1, .. }),
         "{e}"
     );
-    let mut bad = ck.clone();
-    bad.in_flight.as_mut().unwrap().envs[0]
-        .actions
-        .insert(0, '!');
-    let e = refused(&cfg, 2, 5, bad);
+    let e = corrupted(|c| c.in_flight.as_mut().unwrap().envs[0].actions.insert(0, '!'));
     assert!(
         matches!(&e, TrainingEnvError::CheckpointCorrupt { env: 0, .. }),
         "{e}"
     );
     // Another episode's draws do not reproduce the observations.
-    let mut bad = ck.clone();
-    bad.in_flight.as_mut().unwrap().envs[1].episode += 1;
-    let e = refused(&cfg, 2, 5, bad);
+    let e = corrupted(|c| c.in_flight.as_mut().unwrap().envs[1].episode += 1);
     assert!(
         matches!(&e, TrainingEnvError::ReplayDiverged { env: 1, .. }),
         "{e}"
@@ -242,20 +240,8 @@ fn cli_resume_continues_bit_for_bit() {
     assert!(tiny.contains("checkpoint_every = 100"));
     std::fs::write(&cfg, tiny).unwrap();
     let train = |out: &Path, iterations: &str| {
-        let (code, _, err) = common::cojump(&[
-            "train",
-            "--config",
-            cfg.to_str().unwrap(),
-            "--iterations",
-            iterations,
-            "--out",
-            out.to_str().unwrap(),
-            "--threads",
-            "1",
-            "--seed",
-            "3",
-            "--quiet",
-        ]);
+        let extra = ["--iterations", iterations, "--seed", "3", "--quiet"];
+        let (code, _, err) = common::train(&cfg, out, &extra);
         assert_eq!(code, 0, "{err}");
     };
     let whole = d.join("whole");

@@ -39,7 +39,7 @@ fn the_shipped_policy_was_exported_at_the_full_task() {
 
 #[test]
 fn the_shipped_policy_co_jumps_on_the_full_task() {
-    let (code, out, err) = common::cojump(&[
+    let doc = common::cojump_json(&[
         "eval",
         "--policy",
         DIR,
@@ -51,8 +51,6 @@ fn the_shipped_policy_co_jumps_on_the_full_task() {
         "0.8",
         "--json",
     ]);
-    assert_eq!(code, 0, "{err}");
-    let doc: Value = serde_json::from_str(&out).unwrap();
     let over = &doc["over_seeds"];
     let rate = over["success_rate"]["mean"].as_f64().unwrap();
     assert!(rate >= 0.5, "success {rate} over 16 episodes at 0.8 m");

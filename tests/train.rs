@@ -25,23 +25,10 @@ fn csv_rows(p: &Path) -> Vec<String> {
 #[test]
 fn train_resume_eval_export() {
     let d = dir("run");
-    let cfg = d.join("tiny.toml");
-    std::fs::write(&cfg, TINY).unwrap();
+    let cfg = common::tiny_config(&d);
     let run = d.join("run");
     let run_s = run.to_str().unwrap();
-    let (code, _, err) = cojump(&[
-        "train",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--iterations",
-        "2",
-        "--out",
-        run_s,
-        "--threads",
-        "1",
-        "--seed",
-        "3",
-    ]);
+    let (code, _, err) = common::train(&cfg, &run, &["--iterations", "2", "--seed", "3"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("it 2/2"), "{err}");
     for f in [
@@ -88,20 +75,7 @@ fn train_resume_eval_export() {
     );
 
     // Evaluate and export.
-    let (code, out, err) = cojump(&[
-        "eval",
-        "--checkpoint",
-        run_s,
-        "--episodes",
-        "2",
-        "--seeds",
-        "2",
-        "--threads",
-        "1",
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let v: Value = serde_json::from_str(&out).unwrap();
+    let v = common::eval_small(&["--checkpoint", run_s]);
     assert_eq!(v["seeds"], 2);
     assert_eq!(v["over_seeds"]["episodes"], 4);
     assert!(
@@ -259,8 +233,7 @@ fn bad_training_input_is_refused_in_one_line() {
 #[test]
 fn init_from_starts_a_new_run_from_another_runs_networks() {
     let d = dir("init-from");
-    let cfg = d.join("tiny.toml");
-    std::fs::write(&cfg, TINY).unwrap();
+    let cfg = common::tiny_config(&d);
     let go2 = d.join("tiny-go2.toml");
     std::fs::write(
         &go2,
@@ -271,18 +244,7 @@ fn init_from_starts_a_new_run_from_another_runs_networks() {
     .unwrap();
     let (base, fine, other) = (d.join("base"), d.join("fine"), d.join("other"));
     let run = |config: &Path, out: &Path, extra: &[&str]| {
-        let mut args = vec![
-            "train",
-            "--config",
-            config.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--threads",
-            "1",
-            "--quiet",
-        ];
-        args.extend_from_slice(extra);
-        cojump(&args)
+        common::train(config, out, &[&["--quiet"], extra].concat())
     };
     let (code, _, err) = run(&cfg, &base, &["--iterations", "2"]);
     assert_eq!(code, 0, "{err}");

@@ -11,7 +11,7 @@ import onnxruntime as ort
 import pytest
 
 import cojump
-from conftest import run_cli
+from conftest import REPO, run_cli
 
 PAPER = [52, 512, 512, 256, 128, 12]
 
@@ -114,21 +114,8 @@ def test_bad_policy_files_raise_policy_error_naming_the_file(tmp_path):
         pol.act(bad)
 
 
-TINY = """
-name = "tiny"
-extends = "aliengo-go1-base"
-
-[env.success]
-episode_length = 0.5
-
-[train]
-envs = 2
-
-[train.ppo]
-actor_hidden = [32, 16]
-critic_hidden = [16]
-rollout = 4
-"""
+# The tiny export config tests/onnx.rs trains too.
+TINY = (REPO / "tests" / "fixtures" / "tiny-export.toml").read_text()
 
 
 def test_cli_export_onnx_matches_the_exported_actors(tmp_path):

@@ -1,5 +1,7 @@
 //! Helpers shared by the tests that drive the `cojump` binary.
 
+use std::path::{Path, PathBuf};
+
 #[allow(unused_imports)] // not every test binary needs a scratch folder
 pub use cojump_testkit::cli::scratch;
 
@@ -31,3 +33,57 @@ actor_hidden = [16, 16]
 critic_hidden = [16, 16]
 rollout = 8
 "#;
+
+/// Runs the `cojump` binary, asserts it succeeded (showing its stderr) and parses its stdout
+/// as JSON.
+#[allow(dead_code)] // not every test binary reads JSON
+pub fn cojump_json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = cojump(args);
+    assert_eq!(code, 0, "{args:?}: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: {e}: {out}"))
+}
+
+/// `cojump eval ARGS… --json` over two seeds of two episodes on one thread: its document.
+#[allow(dead_code)] // not every test binary evaluates
+pub fn eval_small(args: &[&str]) -> serde_json::Value {
+    let mut all = vec![
+        "eval",
+        "--episodes",
+        "2",
+        "--seeds",
+        "2",
+        "--threads",
+        "1",
+        "--json",
+    ];
+    all.extend_from_slice(args);
+    cojump_json(&all)
+}
+
+/// `cojump replay ARGS…`'s JSON summary (asserting success).
+#[allow(dead_code)] // not every test binary replays
+pub fn replay_json(args: &[&str]) -> serde_json::Value {
+    cojump_json(&[&["replay"], args].concat())
+}
+
+/// A path as the `&str` an argument list takes.
+#[allow(dead_code)] // not every test binary passes paths
+pub fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Runs `cojump train --config CONFIG --out OUT --threads 1 EXTRA…`: `(exit code, stdout,
+/// stderr)`.
+#[allow(dead_code)] // not every test binary trains
+pub fn train(config: &Path, out: &Path, extra: &[&str]) -> (i32, String, String) {
+    let args = ["train", "--config", s(config), "--out", s(out)];
+    cojump(&[&args[..], &["--threads", "1"], extra].concat())
+}
+
+/// [`TINY`] written to `dir/tiny.toml`: its path.
+#[allow(dead_code)] // not every test binary trains
+pub fn tiny_config(dir: &Path) -> PathBuf {
+    let p = dir.join("tiny.toml");
+    std::fs::write(&p, TINY).unwrap();
+    p
+}
