@@ -47,35 +47,10 @@ pub struct Force {
 }
 
 impl Motion {
-    /// The zero twist.
-    pub const ZERO: Motion = Motion {
-        linear: Vec3::new(0.0, 0.0, 0.0),
-        angular: Vec3::new(0.0, 0.0, 0.0),
-    };
-
-    /// Builds a twist from its linear and angular parts.
-    #[inline]
-    pub fn new(linear: Vec3, angular: Vec3) -> Self {
-        Self { linear, angular }
-    }
-
     /// Builds from a `[linear; angular]` 6-vector.
     #[inline]
     pub fn from_vector(v: &Vec6) -> Self {
         Self::new(v.fixed_rows::<3>(0).into(), v.fixed_rows::<3>(3).into())
-    }
-
-    /// The `[linear; angular]` 6-vector.
-    #[inline]
-    pub fn to_vector(&self) -> Vec6 {
-        Vec6::new(
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-        )
     }
 
     /// Motion cross product `self × m` (RBDA eq. 2.31).
@@ -110,18 +85,6 @@ impl Motion {
 }
 
 impl Force {
-    /// The zero wrench.
-    pub const ZERO: Force = Force {
-        linear: Vec3::new(0.0, 0.0, 0.0),
-        angular: Vec3::new(0.0, 0.0, 0.0),
-    };
-
-    /// Builds a wrench from force and moment about the frame origin.
-    #[inline]
-    pub fn new(linear: Vec3, angular: Vec3) -> Self {
-        Self { linear, angular }
-    }
-
     /// The wrench of a pure force `f` acting at point `p` (moment `p × f` about the origin).
     #[inline]
     pub fn at_point(f: Vec3, p: &Vec3) -> Self {
@@ -129,12 +92,6 @@ impl Force {
             angular: p.cross(&f),
             linear: f,
         }
-    }
-
-    /// The `[linear; angular]` 6-vector.
-    #[inline]
-    pub fn to_vector(&self) -> Vec6 {
-        Motion::new(self.linear, self.angular).to_vector()
     }
 
     /// True when every component is finite.
@@ -146,8 +103,36 @@ impl Force {
     }
 }
 
+/// What twists and wrenches share: `ZERO`, `new`, `to_vector` and the vector-space operators
+/// on the `(linear, angular)` pair.
 macro_rules! impl_linear_ops {
-    ($t:ty) => {
+    ($t:ident, $zero_doc:literal, $new_doc:literal) => {
+        impl $t {
+            #[doc = $zero_doc]
+            pub const ZERO: $t = $t {
+                linear: Vec3::new(0.0, 0.0, 0.0),
+                angular: Vec3::new(0.0, 0.0, 0.0),
+            };
+
+            #[doc = $new_doc]
+            #[inline]
+            pub fn new(linear: Vec3, angular: Vec3) -> Self {
+                Self { linear, angular }
+            }
+
+            /// The `[linear; angular]` 6-vector.
+            #[inline]
+            pub fn to_vector(&self) -> Vec6 {
+                Vec6::new(
+                    self.linear.x,
+                    self.linear.y,
+                    self.linear.z,
+                    self.angular.x,
+                    self.angular.y,
+                    self.angular.z,
+                )
+            }
+        }
         impl Add for $t {
             type Output = $t;
             #[inline]
@@ -192,8 +177,16 @@ macro_rules! impl_linear_ops {
         }
     };
 }
-impl_linear_ops!(Motion);
-impl_linear_ops!(Force);
+impl_linear_ops!(
+    Motion,
+    "The zero twist.",
+    "Builds a twist from its linear and angular parts."
+);
+impl_linear_ops!(
+    Force,
+    "The zero wrench.",
+    "Builds a wrench from force and moment about the frame origin."
+);
 
 /// A rigid placement `x_a_b`: frame b expressed in frame a (`p_a = rotation · p_b + translation`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -267,44 +260,49 @@ impl Se3 {
         self.rotation * p + self.translation
     }
 
+    /// `(R a + t × R b, R b)`, with `rot` applying `R`: the action on a twist (`a` = v,
+    /// `b` = ω) and on a wrench (`a` = n, `b` = f) is the same map on swapped halves.
+    #[inline(always)]
+    fn act_pair(&self, rot: impl Fn(&Vec3) -> Vec3, a: &Vec3, b: &Vec3) -> (Vec3, Vec3) {
+        let b = rot(b);
+        (rot(a) + self.translation.cross(&b), b)
+    }
+
+    /// `(Rᵀ (a − t × b), Rᵀ b)`, with `rot_inv` applying `Rᵀ`: the inverse of
+    /// [`Se3::act_pair`].
+    #[inline(always)]
+    fn act_inv_pair(&self, rot_inv: impl Fn(&Vec3) -> Vec3, a: &Vec3, b: &Vec3) -> (Vec3, Vec3) {
+        (rot_inv(&(a - self.translation.cross(b))), rot_inv(b))
+    }
+
     /// Maps a twist from b coordinates to a coordinates (RBDA's `X`).
     #[inline]
     pub fn act_motion(&self, m: &Motion) -> Motion {
-        let angular = self.rotation * m.angular;
-        Motion {
-            linear: self.rotation * m.linear + self.translation.cross(&angular),
-            angular,
-        }
+        let (linear, angular) = self.act_pair(|v| self.rotation * v, &m.linear, &m.angular);
+        Motion { linear, angular }
     }
 
     /// Maps a twist from a coordinates to b coordinates.
     #[inline]
     pub fn act_inv_motion(&self, m: &Motion) -> Motion {
         let rt = self.rotation.transpose();
-        Motion {
-            linear: rt * (m.linear - self.translation.cross(&m.angular)),
-            angular: rt * m.angular,
-        }
+        let (linear, angular) = self.act_inv_pair(|v| rt * v, &m.linear, &m.angular);
+        Motion { linear, angular }
     }
 
     /// Maps a wrench from b coordinates to a coordinates (RBDA's `X*`).
     #[inline]
     pub fn act_force(&self, f: &Force) -> Force {
-        let linear = self.rotation * f.linear;
-        Force {
-            angular: self.rotation * f.angular + self.translation.cross(&linear),
-            linear,
-        }
+        // `rotate(General, R, v)` is `R v`.
+        self.act_force_kind(RotationKind::General, f)
     }
 
     /// Maps a wrench from a coordinates to b coordinates.
     #[inline]
     pub fn act_inv_force(&self, f: &Force) -> Force {
         let rt = self.rotation.transpose();
-        Force {
-            linear: rt * f.linear,
-            angular: rt * (f.angular - self.translation.cross(&f.linear)),
-        }
+        let (angular, linear) = self.act_inv_pair(|v| rt * v, &f.angular, &f.linear);
+        Force { linear, angular }
     }
 
     /// The 6×6 motion transform (adjoint) of this placement, `[linear; angular]` blocks.
@@ -453,7 +451,9 @@ pub fn log6_with_rotation_vector(w: &Vec3, p: &Vec3) -> Motion {
 
 /// Rigid-body inertia in its own frame: mass, centre of mass, rotational inertia about the
 /// centre of mass (axes of the frame).
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// `Default` is [`Inertia::ZERO`].
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Inertia {
     /// Mass, kg.
     pub mass: f64,
@@ -461,12 +461,6 @@ pub struct Inertia {
     pub com: Vec3,
     /// Rotational inertia about the centre of mass, kg·m².
     pub inertia_com: Mat3,
-}
-
-impl Default for Inertia {
-    fn default() -> Self {
-        Self::ZERO
-    }
 }
 
 impl Inertia {
@@ -533,7 +527,9 @@ impl Inertia {
 
 /// A mass distribution referred to a frame origin: `(m, h = m c, I_o)`, with `I_o` the
 /// rotational inertia about the origin. Sums of these are composite bodies.
-#[derive(Clone, Copy, Debug, PartialEq)]
+///
+/// `Default` is [`SpatialInertia::ZERO`].
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct SpatialInertia {
     /// Mass, kg.
     pub mass: f64,
@@ -541,12 +537,6 @@ pub struct SpatialInertia {
     pub h: Vec3,
     /// Rotational inertia about the frame origin, kg·m².
     pub inertia_origin: Mat3,
-}
-
-impl Default for SpatialInertia {
-    fn default() -> Self {
-        Self::ZERO
-    }
 }
 
 impl SpatialInertia {
@@ -622,50 +612,54 @@ pub enum RotationKind {
     General,
 }
 
-/// `R v` for `R` a rotation about coordinate axis `K` (4 products instead of 9).
+/// The dispatch on a [`RotationKind`]: `identity` for the identity, `axis::<K>(args)` for a
+/// rotation about coordinate axis `K`, `general` for anything else.
+macro_rules! match_kind {
+    ($kind:expr, $identity:expr, $axis:ident($($arg:expr),*), $general:expr) => {
+        match $kind {
+            RotationKind::Identity => $identity,
+            RotationKind::Axis(0) => $axis::<0>($($arg),*),
+            RotationKind::Axis(1) => $axis::<1>($($arg),*),
+            RotationKind::Axis(_) => $axis::<2>($($arg),*),
+            RotationKind::General => $general,
+        }
+    };
+}
+
+/// `R v` (`Rᵀ v` when `transpose`) for `R` a rotation about coordinate axis `K` (4 products
+/// instead of 9): the transpose is the rotation by the opposite angle, `s → −s`.
 #[inline(always)]
-fn rot_axis<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
+fn rot_axis<const K: usize>(r: &Mat3, v: &Vec3, transpose: bool) -> Vec3 {
     let (i, j) = ((K + 1) % 3, (K + 2) % 3);
     let (c, s) = (r[(i, i)], r[(j, i)]);
+    let s = if transpose { -s } else { s };
     let mut out = *v;
     out[i] = c * v[i] - s * v[j];
     out[j] = s * v[i] + c * v[j];
     out
 }
 
-/// `Rᵀ v` for `R` a rotation about coordinate axis `K`.
+/// `R v` (`Rᵀ v` when `transpose`) for a rotation of known shape.
 #[inline(always)]
-fn rot_axis_tr<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
-    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
-    let (c, s) = (r[(i, i)], r[(j, i)]);
-    let mut out = *v;
-    out[i] = c * v[i] + s * v[j];
-    out[j] = c * v[j] - s * v[i];
-    out
+fn rotate_kind(kind: RotationKind, r: &Mat3, v: &Vec3, transpose: bool) -> Vec3 {
+    match_kind!(
+        kind,
+        *v,
+        rot_axis(r, v, transpose),
+        if transpose { r.tr_mul(v) } else { r * v }
+    )
 }
 
 /// `R v` for a rotation of known shape.
 #[inline(always)]
 pub fn rotate(kind: RotationKind, r: &Mat3, v: &Vec3) -> Vec3 {
-    match kind {
-        RotationKind::Identity => *v,
-        RotationKind::Axis(0) => rot_axis::<0>(r, v),
-        RotationKind::Axis(1) => rot_axis::<1>(r, v),
-        RotationKind::Axis(_) => rot_axis::<2>(r, v),
-        RotationKind::General => r * v,
-    }
+    rotate_kind(kind, r, v, false)
 }
 
 /// `Rᵀ v` for a rotation of known shape.
 #[inline(always)]
 pub fn rotate_inv(kind: RotationKind, r: &Mat3, v: &Vec3) -> Vec3 {
-    match kind {
-        RotationKind::Identity => *v,
-        RotationKind::Axis(0) => rot_axis_tr::<0>(r, v),
-        RotationKind::Axis(1) => rot_axis_tr::<1>(r, v),
-        RotationKind::Axis(_) => rot_axis_tr::<2>(r, v),
-        RotationKind::General => r.tr_mul(v),
-    }
+    rotate_kind(kind, r, v, true)
 }
 
 /// `A R` for `R` a rotation about coordinate axis `K`: column K of A stays, the other two
@@ -712,13 +706,8 @@ impl Se3 {
     /// [`Se3::compose`] when `other.rotation` has shape `kind`.
     #[inline(always)]
     pub fn compose_kind(&self, kind: RotationKind, other: &Se3) -> Se3 {
-        let rotation = match kind {
-            RotationKind::Identity => self.rotation,
-            RotationKind::Axis(0) => mul_rot_axis::<0>(&self.rotation, &other.rotation),
-            RotationKind::Axis(1) => mul_rot_axis::<1>(&self.rotation, &other.rotation),
-            RotationKind::Axis(_) => mul_rot_axis::<2>(&self.rotation, &other.rotation),
-            RotationKind::General => self.rotation * other.rotation,
-        };
+        let (a, r) = (&self.rotation, &other.rotation);
+        let rotation = match_kind!(kind, *a, mul_rot_axis(a, r), a * r);
         Se3 {
             rotation,
             translation: self.rotation * other.translation + self.translation,
@@ -728,24 +717,17 @@ impl Se3 {
     /// [`Se3::act_inv_motion`] when the rotation has shape `kind`.
     #[inline(always)]
     pub fn act_inv_motion_kind(&self, kind: RotationKind, m: &Motion) -> Motion {
-        Motion {
-            linear: rotate_inv(
-                kind,
-                &self.rotation,
-                &(m.linear - self.translation.cross(&m.angular)),
-            ),
-            angular: rotate_inv(kind, &self.rotation, &m.angular),
-        }
+        let rot_inv = |v: &Vec3| rotate_inv(kind, &self.rotation, v);
+        let (linear, angular) = self.act_inv_pair(rot_inv, &m.linear, &m.angular);
+        Motion { linear, angular }
     }
 
     /// [`Se3::act_force`] when the rotation has shape `kind`.
     #[inline(always)]
     pub fn act_force_kind(&self, kind: RotationKind, f: &Force) -> Force {
-        let linear = rotate(kind, &self.rotation, &f.linear);
-        Force {
-            angular: rotate(kind, &self.rotation, &f.angular) + self.translation.cross(&linear),
-            linear,
-        }
+        let rot = |v: &Vec3| rotate(kind, &self.rotation, v);
+        let (angular, linear) = self.act_pair(rot, &f.angular, &f.linear);
+        Force { linear, angular }
     }
 }
 
@@ -756,13 +738,8 @@ impl SpatialInertia {
     /// (parallel-axis theorem written without dividing by the mass).
     #[inline(always)]
     pub fn transformed_kind(&self, kind: RotationKind, x: &Se3) -> SpatialInertia {
-        let rot = match kind {
-            RotationKind::Identity => self.inertia_origin,
-            RotationKind::Axis(0) => congruence_axis::<0>(&x.rotation, &self.inertia_origin),
-            RotationKind::Axis(1) => congruence_axis::<1>(&x.rotation, &self.inertia_origin),
-            RotationKind::Axis(_) => congruence_axis::<2>(&x.rotation, &self.inertia_origin),
-            RotationKind::General => x.rotation * self.inertia_origin * x.rotation.transpose(),
-        };
+        let (r, i) = (&x.rotation, &self.inertia_origin);
+        let rot = match_kind!(kind, *i, congruence_axis(r, i), r * i * r.transpose());
         let t = &x.translation;
         let r = rotate(kind, &x.rotation, &self.h);
         let u = r + t * (0.5 * self.mass);
@@ -841,6 +818,14 @@ mod tests {
         let a = i.to_matrix() * t.to_vector();
         assert!((a - i.mul_motion(&t).to_vector()).norm() < 1e-13);
         assert!((i.to_matrix() - i.to_matrix().transpose()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn defaults_are_the_zero_constants() {
+        assert_eq!(Inertia::default(), Inertia::ZERO);
+        assert_eq!(SpatialInertia::default(), SpatialInertia::ZERO);
+        assert_eq!(Motion::default(), Motion::ZERO);
+        assert_eq!(Force::default(), Force::ZERO);
     }
 }
 

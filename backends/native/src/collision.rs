@@ -6,7 +6,9 @@
 //! only for the scene's [`cojump_core::backend::RobotPair`]s, restricted to the listed links.
 
 use cojump_core::backend::{BackendError, BodyRole, Scene};
-use cojump_core::contact::geometry::{bounding_radius, collide, may_touch, Collider};
+use cojump_core::contact::geometry::{
+    axis_away_from, bounding_radius, collide, may_touch, Collider,
+};
 use cojump_core::contact::{ContactPoint, MAX_MANIFOLD};
 use cojump_core::spatial::{Se3, Vec3};
 use cojump_core::Model;
@@ -194,13 +196,7 @@ pub(crate) fn detect(
 /// An orthonormal tangent pair for unit normal `n`.
 pub fn tangents(n: &Vec3) -> (Vec3, Vec3) {
     // Cross with the world axis least aligned with n, for a well-conditioned t1.
-    let e = if n.x.abs() < 0.57 {
-        Vec3::x()
-    } else if n.y.abs() < 0.57 {
-        Vec3::y()
-    } else {
-        Vec3::z()
-    };
+    let e = axis_away_from(n, 0.57);
     let t1 = n.cross(&e).normalize();
     (t1, n.cross(&t1))
 }

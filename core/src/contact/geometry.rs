@@ -135,15 +135,16 @@ pub fn collide(
         cylinder_as_box_unless_plane(a, b),
         cylinder_as_box_unless_plane(b, a),
     );
+    let mut m = Manifold { out, n: 0, margin };
     if rank(&a) > rank(&b) {
-        let n = collide_ordered(&b, x_b, &a, x_a, margin, out);
-        for p in out[..n].iter_mut() {
+        collide_ordered(&b, x_b, &a, x_a, &mut m);
+        for p in m.out[..m.n].iter_mut() {
             p.normal = -p.normal;
         }
-        n
     } else {
-        collide_ordered(&a, x_a, &b, x_b, margin, out)
+        collide_ordered(&a, x_a, &b, x_b, &mut m);
     }
+    m.n
 }
 
 /// Order of the arguments the pair functions take.
@@ -175,19 +176,11 @@ fn cylinder_as_box_unless_plane(c: &Collider, other: &Collider) -> Collider {
 }
 
 /// `rank(a) ≤ rank(b)`; normals from b towards a.
-fn collide_ordered(
-    a: &Collider,
-    x_a: &Se3,
-    b: &Collider,
-    x_b: &Se3,
-    margin: f64,
-    out: &mut [ContactPoint; MAX_MANIFOLD],
-) -> usize {
+fn collide_ordered(a: &Collider, x_a: &Se3, b: &Collider, x_b: &Se3, m: &mut Manifold) {
     use Collider::*;
-    let mut m = Manifold { out, n: 0, margin };
     match (*a, *b) {
         (Sphere { radius: ra }, Sphere { radius: rb }) => {
-            sphere_sphere(ra, x_a, rb, x_b, &mut m);
+            sphere_sphere(ra, x_a, rb, x_b, m);
         }
         (
             Sphere { radius: ra },
@@ -195,11 +188,11 @@ fn collide_ordered(
                 radius: rb,
                 half_length,
             },
-        ) => sphere_capsule(ra, x_a, rb, half_length, x_b, &mut m),
+        ) => sphere_capsule(ra, x_a, rb, half_length, x_b, m),
         (Sphere { radius }, Box { half_extents }) => {
-            sphere_box(radius, x_a, &half_extents, x_b, &mut m);
+            sphere_box(radius, x_a, &half_extents, x_b, m);
         }
-        (Sphere { radius }, Plane) => sphere_plane(radius, x_a, x_b, &mut m),
+        (Sphere { radius }, Plane) => sphere_plane(radius, x_a, x_b, m),
         (
             Capsule {
                 radius: ra,
@@ -209,36 +202,35 @@ fn collide_ordered(
                 radius: rb,
                 half_length: hb,
             },
-        ) => capsule_capsule(ra, ha, x_a, rb, hb, x_b, &mut m),
+        ) => capsule_capsule(ra, ha, x_a, rb, hb, x_b, m),
         (
             Capsule {
                 radius,
                 half_length,
             },
             Box { half_extents },
-        ) => capsule_box(radius, half_length, x_a, &half_extents, x_b, &mut m),
+        ) => capsule_box(radius, half_length, x_a, &half_extents, x_b, m),
         (
             Capsule {
                 radius,
                 half_length,
             },
             Plane,
-        ) => capsule_plane(radius, half_length, x_a, x_b, &mut m),
+        ) => capsule_plane(radius, half_length, x_a, x_b, m),
         (Box { half_extents: ha }, Box { half_extents: hb }) => {
-            box_box(&ha, x_a, &hb, x_b, &mut m);
+            box_box(&ha, x_a, &hb, x_b, m);
         }
-        (Box { half_extents }, Plane) => box_plane(&half_extents, x_a, x_b, &mut m),
+        (Box { half_extents }, Plane) => box_plane(&half_extents, x_a, x_b, m),
         (
             Cylinder {
                 radius,
                 half_length,
             },
             Plane,
-        ) => cylinder_plane(radius, half_length, x_a, x_b, &mut m),
+        ) => cylinder_plane(radius, half_length, x_a, x_b, m),
         // Plane–plane, and (unreachable after the cylinder substitution) the rest.
         _ => {}
     }
-    m.n
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -293,6 +285,33 @@ fn sign(x: f64) -> f64 {
     }
 }
 
+/// `a × b` normalised, or `None` when the two are near-parallel: the face axes of a
+/// separating-axis test cover that direction, and the cross product is rounding noise.
+#[inline]
+fn edge_axis(a: &Vec3, b: &Vec3) -> Option<Vec3> {
+    let l = a.cross(b);
+    let len2 = l.norm_squared();
+    if len2 < 1e-12 {
+        None
+    } else {
+        Some(l / sqrt(len2))
+    }
+}
+
+/// Half the width, along the unit `l`, of the box with half extents `h` (in its frame).
+#[inline]
+fn box_radius(h: &Vec3, l: &Vec3) -> f64 {
+    h.x * l.x.abs() + h.y * l.y.abs() + h.z * l.z.abs()
+}
+
+/// Whether an edge axis of overlap `ov` replaces the `best` axis so far: faces are preferred
+/// unless the edge is clearly better (ODE's fudge factor), so resting contacts keep a stable
+/// face manifold.
+#[inline]
+fn edge_beats_faces(ov: f64, best: f64, face_best: f64) -> bool {
+    ov < best && ov < face_best - (0.05 * face_best.abs() + 1e-9)
+}
+
 #[inline]
 fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
     x.max(lo).min(hi)
@@ -310,17 +329,24 @@ fn unit(v: &Vec3) -> Option<(Vec3, f64)> {
     }
 }
 
+/// The first coordinate axis `e_i` with `|u_i| < below`, `e_z` when there is none: for
+/// `below` near 1/√3, an axis well away from the unit `u` to build perpendiculars from.
+#[inline]
+pub fn axis_away_from(u: &Vec3, below: f64) -> Vec3 {
+    if u.x.abs() < below {
+        Vec3::x()
+    } else if u.y.abs() < below {
+        Vec3::y()
+    } else {
+        Vec3::z()
+    }
+}
+
 /// A unit vector orthogonal to the unit vector `u`: the fallback normal when two cores coincide.
 #[inline]
 fn any_perpendicular(u: &Vec3) -> Vec3 {
     // Some |u_i| ≤ 1/√3 < 0.6, so |e_i − u u_i|² = 1 − u_i² ≥ 0.64.
-    let e = if u.x.abs() < 0.6 {
-        Vec3::x()
-    } else if u.y.abs() < 0.6 {
-        Vec3::y()
-    } else {
-        Vec3::z()
-    };
+    let e = axis_away_from(u, 0.6);
     let p = e - u * u.dot(&e);
     p / sqrt(p.norm_squared())
 }
@@ -638,18 +664,11 @@ fn capsule_box(r: f64, hl: f64, x_capsule: &Se3, h: &Vec3, x_box: &Se3, m: &mut 
     let face_best = best;
     let mut best_edge = 0;
     for i in 0..3 {
-        let mut e = Vec3::zeros();
-        e[i] = 1.0;
-        // Near-parallel to e_i: the face axes cover it, the cross product is noise.
-        let l = u.cross(&e);
-        let len2 = l.norm_squared();
-        if len2 < 1e-12 {
+        let Some(l) = edge_axis(&u, &Vec3::ith(i, 1.0)) else {
             continue;
-        }
-        let l = l / sqrt(len2);
-        let ov = h.x * l.x.abs() + h.y * l.y.abs() + h.z * l.z.abs() + r - a.dot(&l).abs();
-        // Faces preferred unless an edge axis is clearly better: stable resting contacts.
-        if ov < best && ov < face_best - (0.05 * face_best.abs() + 1e-9) {
+        };
+        let ov = box_radius(h, &l) + r - a.dot(&l).abs();
+        if edge_beats_faces(ov, best, face_best) {
             best = ov;
             best_n = l * sign(a.dot(&l));
             best_face = None;
@@ -851,31 +870,22 @@ fn box_box(h_a: &Vec3, x_a: &Se3, h_b: &Vec3, x_b: &Se3, m: &mut Manifold) {
         }
     }
     let face_best = best;
-    // Edge axes a_i × b_j; near-parallel edges are skipped (the face axes cover them, and
-    // their cross product is rounding noise).
+    // Edge axes a_i × b_j.
     let mut best_edge_n = Vec3::zeros();
     for i in 0..3 {
         for j in 0..3 {
             let b_j: Vec3 = r.column(j).into();
-            let mut e_i = Vec3::zeros();
-            e_i[i] = 1.0;
-            let l = e_i.cross(&b_j);
-            let len2 = l.norm_squared();
-            if len2 < 1e-12 {
+            let Some(l) = edge_axis(&Vec3::ith(i, 1.0), &b_j) else {
                 continue;
-            }
-            let l = l / sqrt(len2);
-            let proj_a = h_a.x * l.x.abs() + h_a.y * l.y.abs() + h_a.z * l.z.abs();
-            let l_b = r.transpose() * l;
-            let proj_b = h_b.x * l_b.x.abs() + h_b.y * l_b.y.abs() + h_b.z * l_b.z.abs();
+            };
+            let proj_a = box_radius(h_a, &l);
+            let proj_b = box_radius(h_b, &(r.transpose() * l));
             let t_l = t.dot(&l);
             let ov = proj_a + proj_b - t_l.abs();
             if ov < -margin {
                 return;
             }
-            // Faces preferred unless an edge axis is clearly better (ODE's fudge factor):
-            // resting contacts keep a stable face manifold.
-            if ov < best && ov < face_best - (0.05 * face_best.abs() + 1e-9) {
+            if edge_beats_faces(ov, best, face_best) {
                 best = ov;
                 best_axis = BoxAxis::Edge(i, j);
                 best_edge_n = l * sign(t_l);

@@ -117,6 +117,38 @@ impl Joint {
     pub fn dims(&self) -> (usize, usize) {
         self.kind.dims()
     }
+
+    /// A joint as [`ModelBuilder`] records it: no damping, friction or armature, and
+    /// placeholders for what [`ModelBuilder::build`] sets (`idx_q`, `idx_v`,
+    /// `axis_coordinate`, `rotation_kind`).
+    fn unbuilt(
+        name: &str,
+        kind: JointKind,
+        parent: usize,
+        placement: Se3,
+        axis: Vec3,
+        limits: JointLimits,
+    ) -> Self {
+        Joint {
+            name: name.to_string(),
+            kind,
+            parent,
+            placement,
+            axis,
+            idx_q: 0,
+            idx_v: 0,
+            limits,
+            damping: 0.0,
+            friction: 0.0,
+            armature: 0.0,
+            axis_coordinate: None,
+            rotation_kind: if kind == JointKind::Universe {
+                RotationKind::Identity
+            } else {
+                RotationKind::General
+            },
+        }
+    }
 }
 
 /// The rigid body moved by a joint (fixed children already merged into it).
@@ -129,6 +161,17 @@ pub struct Body {
     /// The same inertia about the joint origin, `(m, m c, I_o)` (set at build): the constant
     /// local inertia of the local-frame algorithms (Pinocchio's `model.inertias`).
     pub inertia_joint: SpatialInertia,
+}
+
+impl Body {
+    /// A body as [`ModelBuilder`] records it (`inertia_joint` is set at build).
+    fn unbuilt(name: &str, inertia: Inertia) -> Self {
+        Body {
+            name: name.to_string(),
+            inertia,
+            inertia_joint: SpatialInertia::ZERO,
+        }
+    }
 }
 
 /// What a frame marks.
@@ -261,24 +304,12 @@ impl Model {
 
     /// Joint index by name.
     pub fn joint_id(&self, name: &str) -> Result<usize> {
-        self.joints
-            .iter()
-            .position(|j| j.name == name)
-            .ok_or_else(|| CoreError::UnknownName {
-                kind: "joint",
-                name: name.to_string(),
-            })
+        index_by_name(self.joints.iter().map(|j| j.name.as_str()), "joint", name)
     }
 
     /// Frame index by name.
     pub fn frame_id(&self, name: &str) -> Result<usize> {
-        self.frames
-            .iter()
-            .position(|f| f.name == name)
-            .ok_or_else(|| CoreError::UnknownName {
-                kind: "frame",
-                name: name.to_string(),
-            })
+        index_by_name(self.frames.iter().map(|f| f.name.as_str()), "frame", name)
     }
 
     /// Names of the 1-dof joints in velocity order (after the base dofs).
@@ -295,10 +326,7 @@ impl Model {
         let j = self
             .joints
             .get_mut(joint)
-            .ok_or_else(|| CoreError::UnknownName {
-                kind: "joint",
-                name: format!("#{joint}"),
-            })?;
+            .ok_or_else(|| unknown_index("joint", joint))?;
         if !(armature.is_finite() && armature >= 0.0) {
             return Err(CoreError::invalid(
                 format!("joint \"{}\"", j.name),
@@ -321,12 +349,7 @@ impl Model {
     pub fn set_body_inertia(&mut self, joint: usize, inertia: Inertia) -> Result<()> {
         let name = match self.bodies.get(joint) {
             Some(b) if joint > 0 => b.name.clone(),
-            _ => {
-                return Err(CoreError::UnknownName {
-                    kind: "body",
-                    name: format!("#{joint}"),
-                })
-            }
+            _ => return Err(unknown_index("body", joint)),
         };
         validate_inertia(&format!("link \"{name}\""), &inertia)?;
         let b = &mut self.bodies[joint];
@@ -497,6 +520,28 @@ pub fn balanced_inertia(i: &Inertia) -> Option<Inertia> {
     (a > b + c + tol && mean > 0.0).then(|| Inertia::new(i.mass, i.com, Mat3::identity() * mean))
 }
 
+/// Position of `name` among `names`, or the [`CoreError::UnknownName`] of a `kind`.
+fn index_by_name<'a>(
+    mut names: impl Iterator<Item = &'a str>,
+    kind: &'static str,
+    name: &str,
+) -> Result<usize> {
+    names
+        .position(|n| n == name)
+        .ok_or_else(|| CoreError::UnknownName {
+            kind,
+            name: name.to_string(),
+        })
+}
+
+/// The [`CoreError::UnknownName`] of an index (`"#3"`) that a `kind` does not have.
+fn unknown_index(kind: &'static str, index: usize) -> CoreError {
+    CoreError::UnknownName {
+        kind,
+        name: format!("#{index}"),
+    }
+}
+
 /// How the root of the tree attaches to the world.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RootKind {
@@ -517,29 +562,21 @@ pub struct ModelBuilder {
 impl ModelBuilder {
     /// Starts a tree whose root body (link `root_link`) is attached to the world by `root`.
     pub fn new(name: &str, root: RootKind, root_link: &str, root_inertia: Inertia) -> Self {
-        let universe = Joint {
-            name: "universe".to_string(),
-            kind: JointKind::Universe,
-            parent: 0,
-            placement: Se3::IDENTITY,
-            axis: Vec3::zeros(),
-            idx_q: 0,
-            idx_v: 0,
-            limits: JointLimits::default(),
-            damping: 0.0,
-            friction: 0.0,
-            armature: 0.0,
-            axis_coordinate: None,
-            rotation_kind: RotationKind::Identity,
+        // A joint at the origin, with no axis and no limits.
+        let unplaced = |name, kind| {
+            Joint::unbuilt(
+                name,
+                kind,
+                0,
+                Se3::IDENTITY,
+                Vec3::zeros(),
+                JointLimits::default(),
+            )
         };
         let mut model = Model {
             name: name.to_string(),
-            joints: vec![universe],
-            bodies: vec![Body {
-                name: "universe".to_string(),
-                inertia: Inertia::ZERO,
-                inertia_joint: SpatialInertia::ZERO,
-            }],
+            joints: vec![unplaced("universe", JointKind::Universe)],
+            bodies: vec![Body::unbuilt("universe", Inertia::ZERO)],
             frames: Vec::new(),
             geometries: Vec::new(),
             nq: 0,
@@ -554,39 +591,19 @@ impl ModelBuilder {
         let root_joint = match root {
             RootKind::Fixed => 0,
             RootKind::FreeFlyer => {
-                model.joints.push(Joint {
-                    name: "root_joint".to_string(),
-                    kind: JointKind::FreeFlyer,
-                    parent: 0,
-                    placement: Se3::IDENTITY,
-                    axis: Vec3::zeros(),
-                    idx_q: 0,
-                    idx_v: 0,
-                    limits: JointLimits::default(),
-                    damping: 0.0,
-                    friction: 0.0,
-                    armature: 0.0,
-                    axis_coordinate: None,
-                    rotation_kind: RotationKind::General,
-                });
-                model.bodies.push(Body {
-                    name: root_link.to_string(),
-                    inertia: root_inertia,
-                    inertia_joint: SpatialInertia::ZERO,
-                });
+                model
+                    .joints
+                    .push(unplaced("root_joint", JointKind::FreeFlyer));
+                model.bodies.push(Body::unbuilt(root_link, root_inertia));
                 1
             }
         };
-        model.frames.push(Frame {
-            name: root_link.to_string(),
-            parent_joint: root_joint,
-            placement: Se3::IDENTITY,
-            kind: FrameKind::Link,
-        });
-        Self {
+        let mut builder = Self {
             model,
             merged: Vec::new(),
-        }
+        };
+        builder.add_frame(root_link, root_joint, Se3::IDENTITY, FrameKind::Link);
+        builder
     }
 
     /// Joint index of the root body (0 for a fixed root, 1 for a free-flyer).
@@ -660,39 +677,18 @@ impl ModelBuilder {
             ));
         }
         validate_inertia(&format!("link \"{link}\""), &inertia)?;
-        self.model.joints.push(Joint {
-            name: name.to_string(),
+        self.model.joints.push(Joint::unbuilt(
+            name,
             kind,
             parent,
             placement,
-            axis: axis / n,
-            idx_q: 0,
-            idx_v: 0,
+            axis / n,
             limits,
-            damping: 0.0,
-            friction: 0.0,
-            armature: 0.0,
-            axis_coordinate: None,
-            rotation_kind: RotationKind::General,
-        });
-        self.model.bodies.push(Body {
-            name: link.to_string(),
-            inertia,
-            inertia_joint: SpatialInertia::ZERO,
-        });
+        ));
+        self.model.bodies.push(Body::unbuilt(link, inertia));
         let id = self.model.joints.len() - 1;
-        self.model.frames.push(Frame {
-            name: name.to_string(),
-            parent_joint: id,
-            placement: Se3::IDENTITY,
-            kind: FrameKind::Joint,
-        });
-        self.model.frames.push(Frame {
-            name: link.to_string(),
-            parent_joint: id,
-            placement: Se3::IDENTITY,
-            kind: FrameKind::Link,
-        });
+        self.add_frame(name, id, Se3::IDENTITY, FrameKind::Joint);
+        self.add_frame(link, id, Se3::IDENTITY, FrameKind::Link);
         Ok(id)
     }
 
@@ -734,10 +730,7 @@ impl ModelBuilder {
             .model
             .bodies
             .get_mut(joint)
-            .ok_or_else(|| CoreError::UnknownName {
-                kind: "body",
-                name: format!("#{joint}"),
-            })?;
+            .ok_or_else(|| unknown_index("body", joint))?;
         b.inertia = b.inertia.combined(inertia);
         if self.merged.len() <= joint {
             self.merged.resize(joint + 1, Vec::new());

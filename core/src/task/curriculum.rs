@@ -616,6 +616,14 @@ fn check_finite_pos(key: &str, what: &str, x: f64) -> Result<()> {
     }
 }
 
+/// A ramp needs at least one phase.
+fn check_phases(key: &str, phases: usize) -> Result<()> {
+    if phases == 0 {
+        return Err(CoreError::invalid(format!("{key}.phases"), "must be ≥ 1"));
+    }
+    Ok(())
+}
+
 fn check_finite_nonneg(key: &str, what: &str, x: f64) -> Result<()> {
     if x.is_finite() && x >= 0.0 {
         Ok(())
@@ -990,9 +998,7 @@ impl InitializationSettings {
         let key = "curriculum.initialization";
         check_finite_pos(key, "height_start", self.height_start)?;
         check_finite_pos(key, "height_end", self.height_end)?;
-        if self.phases == 0 {
-            return Err(CoreError::invalid(format!("{key}.phases"), "must be ≥ 1"));
-        }
+        check_phases(key, self.phases)?;
         self.schedule.validate("curriculum.initialization.schedule")
     }
 }
@@ -1087,9 +1093,7 @@ impl DelaySettings {
                 ),
             ));
         }
-        if self.phases == 0 {
-            return Err(CoreError::invalid(format!("{key}.phases"), "must be ≥ 1"));
-        }
+        check_phases(key, self.phases)?;
         self.schedule.validate("curriculum.delay.schedule")
     }
 }
