@@ -230,6 +230,21 @@ pub struct RobotPair {
     pub b_links: Vec<String>,
 }
 
+impl RobotPair {
+    /// Refuses a pair that does not name two distinct robots of a scene with `num_robots`
+    /// robots; the message is the one every backend refuses such a scene with.
+    pub fn check(&self, num_robots: usize) -> Result<(), String> {
+        if self.a >= num_robots || self.b >= num_robots || self.a == self.b {
+            Err(format!(
+                "robot pair ({}, {}) does not name two robots of the scene",
+                self.a, self.b
+            ))
+        } else {
+            Ok(())
+        }
+    }
+}
+
 /// Everything a backend needs to build a world.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -298,14 +313,17 @@ pub struct StepStats {
     pub solver_residual: f64,
 }
 
-/// Writes the [`PhysicsBackend`] accessors that every backend answers alike from its robot
-/// records (`num_robots`, `model`, `robot_name`, `q`, `v`), inside an
-/// `impl PhysicsBackend for …` block. The backend keeps its robots in a field `robots` (a
+/// Writes the [`PhysicsBackend`] accessors that every backend answers alike (`name`, the given
+/// string, and from its robot records `num_robots`, `model`, `robot_name`, `q`, `v`), inside
+/// an `impl PhysicsBackend for …` block. The backend keeps its robots in a field `robots` (a
 /// `Vec` or slice) of records with fields `name: String`, `model: Model`, `q: Vec<f64>` and
 /// `v: Vec<f64>`; an out-of-range `r` panics, as the trait allows.
 #[macro_export]
 macro_rules! robot_accessors {
-    () => {
+    ($name:literal) => {
+        fn name(&self) -> &'static str {
+            $name
+        }
         fn num_robots(&self) -> usize {
             self.robots.len()
         }

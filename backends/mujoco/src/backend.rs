@@ -609,11 +609,7 @@ fn load(xml: &str) -> Result<Raw, BackendError> {
 }
 
 impl PhysicsBackend for MujocoBackend {
-    fn name(&self) -> &'static str {
-        "mujoco"
-    }
-
-    cojump_core::robot_accessors!();
+    cojump_core::robot_accessors!("mujoco");
 
     fn set_state(&mut self, r: usize, q: &[f64], v: &[f64]) -> Result<(), BackendError> {
         let rb = self.robot(r)?;

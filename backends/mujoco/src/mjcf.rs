@@ -469,14 +469,8 @@ pub fn contact_pairs(scene: &Scene) -> Result<Vec<PairInfo>, MjcfError> {
             }
         }
     }
-    let n = scene.robots.len();
     for p in &scene.robot_pairs {
-        if p.a >= n || p.b >= n || p.a == p.b {
-            return Err(MjcfError::Scene(format!(
-                "robot pair ({}, {}) does not name two robots of the scene",
-                p.a, p.b
-            )));
-        }
+        p.check(scene.robots.len()).map_err(MjcfError::Scene)?;
         let b = &scene.robots[p.b].model;
         let b_geoms: Vec<usize> = (0..b.geometries.len())
             .filter(|&i| p.b_links.is_empty() || p.b_links.contains(&b.geometries[i].link))

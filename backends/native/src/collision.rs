@@ -65,12 +65,7 @@ pub(crate) fn pair_filters(
         .robot_pairs
         .iter()
         .map(|p| {
-            if p.a >= robots.len() || p.b >= robots.len() || p.a == p.b {
-                return Err(BackendError::Scene(format!(
-                    "robot pair ({}, {}) does not name two robots of the scene",
-                    p.a, p.b
-                )));
-            }
+            p.check(robots.len()).map_err(BackendError::Scene)?;
             let geoms = &robots[p.b].geoms;
             let b_geoms: Vec<usize> = (0..geoms.len())
                 .filter(|&i| p.b_links.is_empty() || p.b_links.iter().any(|l| *l == geoms[i].link))

@@ -202,11 +202,7 @@ impl NativeBackend {
 }
 
 impl PhysicsBackend for NativeBackend {
-    fn name(&self) -> &'static str {
-        "native"
-    }
-
-    cojump_core::robot_accessors!();
+    cojump_core::robot_accessors!("native");
 
     fn set_state(&mut self, r: usize, q: &[f64], v: &[f64]) -> Result<(), BackendError> {
         let robot = self.robot_mut(r)?;

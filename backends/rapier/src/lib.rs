@@ -288,14 +288,8 @@ impl RapierBackend {
                 32 - FIRST_PAIR_BIT
             )));
         }
-        let nrobots = scene.robots.len();
         for p in &scene.robot_pairs {
-            if p.a >= nrobots || p.b >= nrobots || p.a == p.b {
-                return Err(BackendError::Scene(format!(
-                    "robot pair ({}, {}) does not name two robots of the scene",
-                    p.a, p.b
-                )));
-            }
+            p.check(scene.robots.len()).map_err(BackendError::Scene)?;
         }
 
         for st in &scene.statics {
@@ -363,7 +357,7 @@ impl RapierBackend {
             world.colliders.insert(c);
         }
 
-        let mut robots = Vec::with_capacity(nrobots);
+        let mut robots = Vec::with_capacity(scene.robots.len());
         for (ri, sr) in scene.robots.iter().enumerate() {
             // Pair bits this robot's colliders carry: all of them for pairs where it is `a`,
             // the listed links' for pairs where it is `b`.
@@ -876,11 +870,7 @@ fn build_robot(
 }
 
 impl PhysicsBackend for RapierBackend {
-    fn name(&self) -> &'static str {
-        "rapier"
-    }
-
-    cojump_core::robot_accessors!();
+    cojump_core::robot_accessors!("rapier");
 
     fn set_state(&mut self, r: usize, q: &[f64], v: &[f64]) -> Result<(), BackendError> {
         let robot = self
