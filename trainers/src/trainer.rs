@@ -807,13 +807,14 @@ impl Trainer {
                 );
                 let idx = &self.perm[s..e];
                 for (a, ag) in self.agents.iter_mut().enumerate() {
-                    let st = minibatch_step(
-                        ag,
-                        cfg,
-                        idx,
-                        if mappo { Some((&self.state, sd)) } else { None },
-                        par,
-                    )?;
+                    let state = if mappo {
+                        Some((&self.state[..], sd))
+                    } else {
+                        None
+                    };
+                    let [policy_loss, value_loss, entropy, kl] =
+                        minibatch_grads(ag, cfg, idx, state, par)?;
+                    let st = [policy_loss, value_loss, entropy, kl, clipped_step(ag, cfg)?];
                     kl_epoch[a] += st[3];
                     for q in 0..5 {
                         acc[a][q] += st[q];
@@ -986,16 +987,9 @@ fn minibatch_grads(
     Ok([policy_loss, value_loss, entropy, kl * inv_m])
 }
 
-/// One gradient step of one agent on one minibatch (losses and gradients, global grad-norm
-/// clip, Adam); returns `[policy loss, value loss, entropy, kl, grad norm]`.
-fn minibatch_step(
-    ag: &mut Agent,
-    cfg: &PpoConfig,
-    idx: &[u32],
-    state: Option<(&[f32], usize)>,
-    par: Par,
-) -> Result<[f64; 5]> {
-    let [policy_loss, value_loss, entropy, kl] = minibatch_grads(ag, cfg, idx, state, par)?;
+/// One gradient step of one agent on the gradients [`minibatch_grads`] left (global grad-norm
+/// clip, Adam); returns the pre-clip grad norm.
+fn clipped_step(ag: &mut Agent, cfg: &PpoConfig) -> Result<f64> {
     let b = &mut ag.buf;
     let sq = |v: &[f32]| v.iter().map(|&x| f64::from(x) * f64::from(x)).sum::<f64>();
     let norm = (sq(ag.actor.grads()) + sq(&b.log_std_grad) + sq(ag.critic.grads())).sqrt();
@@ -1023,7 +1017,7 @@ fn minibatch_step(
     let (p, g) = ag.critic.params_and_grads();
     ag.adam_critic.step(p, g, lr)?;
     ag.adam_log_std.step(&mut ag.log_std, &b.log_std_grad, lr)?;
-    Ok([policy_loss, value_loss, entropy, kl, norm])
+    Ok(norm)
 }
 
 #[cfg(test)]
