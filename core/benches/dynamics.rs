@@ -40,8 +40,13 @@ fn states(model: &Model, rng: &mut Rng) -> Vec<State> {
         .collect()
 }
 
-/// Median over repetitions of the mean µs per call of `f` over all states.
-fn time(states: &[State], data: &mut Data, mut f: impl FnMut(&State, &mut Data)) -> f64 {
+/// `name` and the median over repetitions of the mean µs per call of `f` over all states.
+fn time(
+    name: &'static str,
+    states: &[State],
+    data: &mut Data,
+    mut f: impl FnMut(&State, &mut Data),
+) -> (&'static str, f64) {
     // Pick an inner count that makes one repetition last ~30 ms.
     let start = Instant::now();
     for s in states {
@@ -61,7 +66,7 @@ fn time(states: &[State], data: &mut Data, mut f: impl FnMut(&State, &mut Data))
         })
         .collect();
     samples.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    samples[REPETITIONS / 2]
+    (name, samples[REPETITIONS / 2])
 }
 
 fn main() {
@@ -78,47 +83,29 @@ fn main() {
         let mut jac = Matrix6xX::zeros(model.nv);
         let m = &model;
         let results = [
-            (
-                "fk",
-                time(&st, &mut data, |s, d| {
-                    forward_kinematics_velocity(m, d, &s.q, &s.v).unwrap();
-                    black_box(&d.v_world);
-                }),
-            ),
-            (
-                "rnea",
-                time(&st, &mut data, |s, d| {
-                    black_box(rnea(m, d, &s.q, &s.v, &s.tau, None).unwrap());
-                }),
-            ),
-            (
-                "crba",
-                time(&st, &mut data, |s, d| {
-                    black_box(crba(m, d, &s.q).unwrap());
-                }),
-            ),
-            (
-                "crba_cholesky",
-                time(&st, &mut data, |s, d| {
-                    crba(m, d, &s.q).unwrap();
-                    factorize_mass_matrix(m, d);
-                    black_box(&d.mass_factor);
-                }),
-            ),
-            (
-                "aba",
-                time(&st, &mut data, |s, d| {
-                    black_box(aba(m, d, &s.q, &s.v, &s.tau, None).unwrap());
-                }),
-            ),
-            (
-                "jacobian",
-                time(&st, &mut data, |s, d| {
-                    forward_kinematics(m, d, &s.q).unwrap();
-                    frame_jacobian(m, d, foot, &mut jac).unwrap();
-                    black_box(&jac);
-                }),
-            ),
+            time("fk", &st, &mut data, |s, d| {
+                forward_kinematics_velocity(m, d, &s.q, &s.v).unwrap();
+                black_box(&d.v_world);
+            }),
+            time("rnea", &st, &mut data, |s, d| {
+                black_box(rnea(m, d, &s.q, &s.v, &s.tau, None).unwrap());
+            }),
+            time("crba", &st, &mut data, |s, d| {
+                black_box(crba(m, d, &s.q).unwrap());
+            }),
+            time("crba_cholesky", &st, &mut data, |s, d| {
+                crba(m, d, &s.q).unwrap();
+                factorize_mass_matrix(m, d);
+                black_box(&d.mass_factor);
+            }),
+            time("aba", &st, &mut data, |s, d| {
+                black_box(aba(m, d, &s.q, &s.v, &s.tau, None).unwrap());
+            }),
+            time("jacobian", &st, &mut data, |s, d| {
+                forward_kinematics(m, d, &s.q).unwrap();
+                frame_jacobian(m, d, foot, &mut jac).unwrap();
+                black_box(&jac);
+            }),
         ];
         rows.push((robot, results));
     }

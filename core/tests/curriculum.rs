@@ -23,6 +23,14 @@ fn paper_target() -> TargetSettings {
     }
 }
 
+/// The default target curriculum on the clock `schedule`.
+fn target_on(schedule: PhaseSchedule) -> Result<TargetCurriculum, CoreError> {
+    TargetCurriculum::new(TargetSettings {
+        schedule,
+        ..TargetSettings::default()
+    })
+}
+
 /// Feeds one count at a time (the other counter fixed at 0) and returns the counts at which it
 /// transitioned, checking each transition's bookkeeping.
 fn transitions_by_count(c: &mut dyn Curriculum, counter: Counter, until: u64) -> Vec<u64> {
@@ -154,11 +162,7 @@ fn target_presets_for_js01() {
 
 #[test]
 fn target_later_phases_count_from_the_previous_transition() {
-    let mut c = TargetCurriculum::new(TargetSettings {
-        schedule: PhaseSchedule::successes(25_000, 10_000),
-        ..TargetSettings::default()
-    })
-    .unwrap();
+    let mut c = target_on(PhaseSchedule::successes(25_000, 10_000)).unwrap();
     // The trainer updates once per iteration: the first transition lands late, at 25 300.
     assert!(c.update(&stats(0, 24_900)).is_none());
     assert!(c.update(&stats(0, 25_300)).is_some());
@@ -168,10 +172,7 @@ fn target_later_phases_count_from_the_previous_transition() {
 
 #[test]
 fn initialization_over_15_phases() {
-    let paper = InitializationSettings {
-        schedule: PhaseSchedule::paper(),
-        ..InitializationSettings::default()
-    };
+    let paper = CurriculaSettings::paper().initialization;
     let mut c = InitializationCurriculum::new(paper).unwrap();
     assert_eq!(c.num_stages(), 16);
     assert_eq!(c.pose(), (1.0, 0.0));
@@ -196,10 +197,7 @@ fn initialization_over_15_phases() {
 
 #[test]
 fn delay_ramps_to_1_0_1_6() {
-    let paper = DelaySettings {
-        schedule: PhaseSchedule::paper(),
-        ..DelaySettings::default()
-    };
+    let paper = CurriculaSettings::paper().delay;
     let mut c = DelayCurriculum::new(paper).unwrap();
     assert_eq!(c.range(), (0.0, 0.0));
     assert_eq!(c.num_stages(), 11);
@@ -302,6 +300,13 @@ fn disabled_curricula_apply_their_final_values() {
     assert!(!set.initialization().is_started());
 }
 
+/// Why `validate` refuses the default settings spoiled by `spoil`.
+fn refusal<S: Default>(spoil: fn(&mut S), validate: fn(&S) -> Result<(), CoreError>) -> CoreError {
+    let mut s = S::default();
+    spoil(&mut s);
+    validate(&s).unwrap_err()
+}
+
 #[test]
 fn invalid_settings_name_their_key() {
     let key = |e: CoreError| match e {
@@ -318,51 +323,33 @@ fn invalid_settings_name_their_key() {
     );
     g.thresholds = vec![15_000];
     assert_eq!(key(g.validate().unwrap_err()), "curriculum.gravity.values");
-    let t = TargetSettings {
-        height_max: 0.5,
-        ..TargetSettings::default()
-    };
-    assert_eq!(
-        key(t.validate().unwrap_err()),
-        "curriculum.target.height_max"
-    );
-    let t = TargetSettings {
-        yaw_step_deg: 0.0,
-        ..TargetSettings::default()
-    };
-    assert_eq!(
-        key(t.validate().unwrap_err()),
-        "curriculum.target.yaw_step_deg"
-    );
-    let t = TargetSettings {
-        yaw_max_deg: 270.0,
-        ..TargetSettings::default()
-    };
-    assert_eq!(
-        key(t.validate().unwrap_err()),
-        "curriculum.target.yaw_max_deg"
-    );
-    let i = InitializationSettings {
-        phases: 0,
-        ..InitializationSettings::default()
-    };
-    assert_eq!(
-        key(i.validate().unwrap_err()),
-        "curriculum.initialization.phases"
-    );
-    let d = DelaySettings {
-        final_min: 2.0,
-        ..DelaySettings::default()
-    };
-    assert_eq!(key(d.validate().unwrap_err()), "curriculum.delay.final_min");
-    let f = FlipSettings {
-        schedule: PhaseSchedule::successes(0, 0),
-        ..FlipSettings::default()
-    };
-    assert_eq!(
-        key(f.validate().unwrap_err()),
-        "curriculum.flip.schedule.every"
-    );
+    // One bad field each, on otherwise default settings.
+    let target = |spoil: fn(&mut TargetSettings)| key(refusal(spoil, TargetSettings::validate));
+    let init = |spoil| key(refusal(spoil, InitializationSettings::validate));
+    let delay = |spoil| key(refusal(spoil, DelaySettings::validate));
+    let flip = |spoil| key(refusal(spoil, FlipSettings::validate));
+    for (got, want) in [
+        (
+            target(|t| t.height_max = 0.5),
+            "curriculum.target.height_max",
+        ),
+        (
+            target(|t| t.yaw_step_deg = 0.0),
+            "curriculum.target.yaw_step_deg",
+        ),
+        (
+            target(|t| t.yaw_max_deg = 270.0),
+            "curriculum.target.yaw_max_deg",
+        ),
+        (init(|i| i.phases = 0), "curriculum.initialization.phases"),
+        (delay(|d| d.final_min = 2.0), "curriculum.delay.final_min"),
+        (
+            flip(|f| f.schedule = PhaseSchedule::successes(0, 0)),
+            "curriculum.flip.schedule.every",
+        ),
+    ] {
+        assert_eq!(got, want);
+    }
     let mut all = CurriculaSettings::default();
     all.delay.final_max = f64::NAN;
     assert_eq!(
@@ -536,11 +523,7 @@ fn ep_stats(episodes: u64, successes: u64) -> TrainingStats {
 
 #[test]
 fn performance_clock_advances_on_a_full_block_at_the_rate() {
-    let mut c = TargetCurriculum::new(TargetSettings {
-        schedule: PhaseSchedule::performance(100, 0.7),
-        ..TargetSettings::default()
-    })
-    .unwrap();
+    let mut c = target_on(PhaseSchedule::performance(100, 0.7)).unwrap();
     // A block of 100 episodes at 69 % does not advance, and starts the next block.
     assert!(c.update(&ep_stats(99, 99)).is_none(), "block not full");
     assert!(c.update(&ep_stats(100, 69)).is_none());
@@ -642,14 +625,7 @@ fn paper_clock_in_samples_does_not_depend_on_the_env_count() {
 
 #[test]
 fn performance_schedule_settings_are_checked() {
-    let bad = |s: PhaseSchedule| {
-        TargetCurriculum::new(TargetSettings {
-            schedule: s,
-            ..TargetSettings::default()
-        })
-        .unwrap_err()
-        .to_string()
-    };
+    let bad = |s: PhaseSchedule| target_on(s).unwrap_err().to_string();
     assert!(bad(PhaseSchedule {
         first: 0,
         ..PhaseSchedule::performance(10, 0.5)

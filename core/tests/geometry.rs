@@ -40,6 +40,11 @@ fn contacts(a: &Collider, x_a: &Se3, b: &Collider, x_b: &Se3, margin: f64) -> Ve
     pts
 }
 
+/// [`contacts`] of `shape` at `x` against the plane at `x_plane`.
+fn plane_contacts(shape: &Collider, x: &Se3, x_plane: &Se3, margin: f64) -> Vec<ContactPoint> {
+    contacts(shape, x, &Collider::Plane, x_plane, margin)
+}
+
 fn deepest(pts: &[ContactPoint]) -> ContactPoint {
     *pts.iter()
         .max_by(|p, q| p.depth.partial_cmp(&q.depth).unwrap())
@@ -60,6 +65,18 @@ fn vec3(lo: f64, hi: f64) -> impl Strategy<Value = Vec3> {
 
 fn placement(spread: f64) -> impl Strategy<Value = Se3> {
     (rotation(), vec3(-spread, spread)).prop_map(|(r, t)| Se3::new(r, t))
+}
+
+/// A capsule's or cylinder's radius and half length (from `hl_min`), its placement, the
+/// plane's placement and a margin.
+fn on_plane(hl_min: f64) -> impl Strategy<Value = (f64, f64, Se3, Se3, f64)> {
+    (
+        0.01..0.4f64,
+        hl_min..0.6f64,
+        placement(1.0),
+        placement(1.0),
+        0.0..0.05f64,
+    )
 }
 
 fn collider() -> impl Strategy<Value = Collider> {
@@ -228,7 +245,7 @@ proptest! {
         // Its support point along n, found by colliding with a plane far along n: the deepest
         // point of the shape against the plane {n · p ≤ 10} flipped is the support point.
         let far = Se3::new(frame_with_z(&-n), x.translation + n * (r + 1.0));
-        let pts = contacts(&c, &x, &Collider::Plane, &far, 10.0);
+        let pts = plane_contacts(&c, &x, &far, 10.0);
         for p in pts {
             // depth = −(gap to the plane); the gap is ≥ 1 exactly when the shape stays within r.
             prop_assert!(-p.depth >= 1.0 - 1e-9, "{c:?}: {p:?}");
@@ -280,7 +297,7 @@ proptest! {
     fn sphere_plane_matches_the_signed_distance(
         r in 0.01..0.5f64, x_s in placement(1.0), x_p in placement(1.0), margin in 0.0..0.05f64,
     ) {
-        let pts = contacts(&Collider::Sphere { radius: r }, &x_s, &Collider::Plane, &x_p, margin);
+        let pts = plane_contacts(&Collider::Sphere { radius: r }, &x_s, &x_p, margin);
         let n = z_axis(&x_p);
         let dist = n.dot(&(x_s.translation - x_p.translation));
         let depth = r - dist;
@@ -426,13 +443,8 @@ proptest! {
     }
 
     #[test]
-    fn capsule_plane_reports_the_end_spheres(
-        r in 0.01..0.4f64, hl in 0.0..0.6f64, x_c in placement(1.0), x_p in placement(1.0),
-        margin in 0.0..0.05f64,
-    ) {
-        let pts = contacts(
-            &Collider::Capsule { radius: r, half_length: hl }, &x_c, &Collider::Plane, &x_p, margin,
-        );
+    fn capsule_plane_reports_the_end_spheres((r, hl, x_c, x_p, margin) in on_plane(0.0)) {
+        let pts = plane_contacts(&Collider::Capsule { radius: r, half_length: hl }, &x_c, &x_p, margin);
         let n = z_axis(&x_p);
         let mut expected = vec![];
         for s in [-hl, hl] {
@@ -500,33 +512,27 @@ proptest! {
 fn capsule_poking_into_a_box_face() {
     // Vertical capsule whose lower cap reaches 0.03 below the top face z = 0.1, off-centre.
     let h = Vec3::new(0.5, 0.4, 0.1);
-    let x_c = Se3::from_translation(Vec3::new(0.1, -0.2, 0.1 + 0.2 + 0.05 - 0.03));
-    let pts = contacts(
-        &Collider::Capsule {
-            radius: 0.05,
-            half_length: 0.2,
-        },
-        &x_c,
-        &Collider::Box { half_extents: h },
-        &Se3::IDENTITY,
-        0.0,
-    );
+    let capsule = Collider::Capsule {
+        radius: 0.05,
+        half_length: 0.2,
+    };
+    let poke = |at: Vec3| {
+        let x_c = Se3::from_translation(at);
+        contacts(
+            &capsule,
+            &x_c,
+            &Collider::Box { half_extents: h },
+            &Se3::IDENTITY,
+            0.0,
+        )
+    };
+    let pts = poke(Vec3::new(0.1, -0.2, 0.1 + 0.2 + 0.05 - 0.03));
     assert_eq!(pts.len(), 1, "{pts:?}");
     assert!((pts[0].depth - 0.03).abs() < 1e-12);
     assert!((pts[0].normal - Vec3::z()).norm() < 1e-12);
     assert!((pts[0].position - Vec3::new(0.1, -0.2, 0.1 - 0.015)).norm() < 1e-12);
     // Deeper than the box is thick from that side: still pushed up, through the nearest face.
-    let x_c = Se3::from_translation(Vec3::new(0.1, -0.1, 0.1));
-    let pts = contacts(
-        &Collider::Capsule {
-            radius: 0.05,
-            half_length: 0.2,
-        },
-        &x_c,
-        &Collider::Box { half_extents: h },
-        &Se3::IDENTITY,
-        0.0,
-    );
+    let pts = poke(Vec3::new(0.1, -0.1, 0.1));
     assert!(!pts.is_empty());
     assert!((deepest(&pts).normal - Vec3::z()).norm() < 1e-12);
     assert!((deepest(&pts).depth - 0.25).abs() < 1e-12, "{pts:?}");
@@ -552,7 +558,7 @@ proptest! {
     fn box_plane_reports_the_deepest_corners(
         h in vec3(0.01, 0.6), x_b in placement(1.0), x_p in placement(1.0), margin in 0.0..0.05f64,
     ) {
-        let pts = contacts(&Collider::Box { half_extents: h }, &x_b, &Collider::Plane, &x_p, margin);
+        let pts = plane_contacts(&Collider::Box { half_extents: h }, &x_b, &x_p, margin);
         let n = z_axis(&x_p);
         let mut depths: Vec<f64> = corners(&h, &x_b)
             .iter()
@@ -579,7 +585,7 @@ proptest! {
     ) {
         let rest = Se3::from_xyz_rpy([xy.x, xy.y, h.z - overlap], [0.0, 0.0, yaw]);
         let x_b = t.compose(&rest);
-        let pts = contacts(&Collider::Box { half_extents: h }, &x_b, &Collider::Plane, &t, 0.01);
+        let pts = plane_contacts(&Collider::Box { half_extents: h }, &x_b, &t, 0.01);
         prop_assert_eq!(pts.len(), 4);
         let bottom: Vec<ContactPoint> = corners(&h, &x_b)
             .into_iter()
@@ -652,7 +658,7 @@ proptest! {
         let huge = Vec3::repeat(50.0);
         let x_huge = t.compose(&Se3::from_translation(Vec3::new(0.0, 0.0, -50.0)));
         let x_b = t.compose(&x_b);
-        let on_plane = contacts(&Collider::Box { half_extents: h }, &x_b, &Collider::Plane, &t, 0.0);
+        let on_plane = plane_contacts(&Collider::Box { half_extents: h }, &x_b, &t, 0.0);
         let on_box = contacts(
             &Collider::Box { half_extents: h }, &x_b, &Collider::Box { half_extents: huge }, &x_huge, 0.0,
         );
@@ -711,13 +717,8 @@ proptest! {
     #![proptest_config(config())]
 
     #[test]
-    fn cylinder_plane_deepest_point_is_exact(
-        r in 0.01..0.4f64, hl in 0.01..0.6f64, x_c in placement(1.0), x_p in placement(1.0),
-        margin in 0.0..0.05f64,
-    ) {
-        let pts = contacts(
-            &Collider::Cylinder { radius: r, half_length: hl }, &x_c, &Collider::Plane, &x_p, margin,
-        );
+    fn cylinder_plane_deepest_point_is_exact((r, hl, x_c, x_p, margin) in on_plane(0.01)) {
+        let pts = plane_contacts(&Collider::Cylinder { radius: r, half_length: hl }, &x_c, &x_p, margin);
         let n = z_axis(&x_p);
         let w = z_axis(&x_c);
         let nw = n.dot(&w);
@@ -753,7 +754,7 @@ fn cylinder_on_a_plane_upright_and_lying() {
     }
     // Lying on its side: the two ends of the contact line.
     let x = Se3::from_xyz_rpy([0.0, 0.0, 0.099], [std::f64::consts::FRAC_PI_2, 0.0, 0.3]);
-    let pts = contacts(&cyl, &x, &Collider::Plane, &Se3::IDENTITY, 0.0);
+    let pts = plane_contacts(&cyl, &x, &Se3::IDENTITY, 0.0);
     assert_eq!(pts.len(), 2, "{pts:?}");
     assert!(((pts[0].position - pts[1].position).norm() - 0.6).abs() < 1e-12);
     for p in &pts {
@@ -858,7 +859,7 @@ fn degenerate_configurations_stay_finite() {
 #[test]
 fn planes_never_collide_and_a_sphere_below_its_plane_is_found() {
     let id = Se3::IDENTITY;
-    assert!(contacts(&Collider::Plane, &id, &Collider::Plane, &id, 1.0).is_empty());
+    assert!(plane_contacts(&Collider::Plane, &id, &id, 1.0).is_empty());
     assert!(!may_touch(
         &Collider::Plane,
         &id,

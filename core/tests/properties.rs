@@ -14,9 +14,10 @@ use cojump_core::kinematics::{forward_kinematics, forward_kinematics_velocity, u
 use cojump_core::rnea::{nonlinear_effects, rnea};
 use cojump_core::spatial::{log_quaternion_xyzw, matrix_to_quaternion_xyzw, Vec3};
 use cojump_core::{Data, Force, Model};
-use common::{integrated, raw_state, rel_err, robots, State};
+use common::{integrated, raw_state, rel_err, robots, RawState, State};
 use nalgebra::{DMatrix, DVector, Matrix3xX};
 use proptest::prelude::*;
+use std::ops::{Div, Sub};
 use std::sync::OnceLock;
 
 fn models() -> &'static Vec<(&'static str, Model)> {
@@ -25,6 +26,38 @@ fn models() -> &'static Vec<(&'static str, Model)> {
 }
 
 const N_JOINTS: usize = 12;
+
+/// Runs `check` on every robot with the state `raw` gives it and a fresh `Data`.
+fn on_every_robot(
+    raw: &RawState,
+    mut check: impl FnMut(&str, &Model, &State, &mut Data) -> Result<(), TestCaseError>,
+) -> Result<(), TestCaseError> {
+    for (name, model) in models() {
+        let s = State::for_model(model, raw);
+        let mut data = Data::new(model);
+        check(name, model, &s, &mut data)?;
+    }
+    Ok(())
+}
+
+/// Fails the case unless `rel_err(got, want, 1.0) < tol`; `what` names the comparison.
+fn check_close(
+    got: &[f64],
+    want: &[f64],
+    tol: f64,
+    what: std::fmt::Arguments,
+) -> Result<(), TestCaseError> {
+    let e = rel_err(got, want, 1.0);
+    prop_assert!(e < tol, "{what} rel err {e:e}");
+    Ok(())
+}
+
+/// The central difference `(f(h) − f(−h)) / 2h`.
+fn central<T: Sub<Output = T> + Div<f64, Output = T>>(h: f64, mut f: impl FnMut(f64) -> T) -> T {
+    let plus = f(h);
+    let minus = f(-h);
+    (plus - minus) / (2.0 * h)
+}
 
 fn config() -> ProptestConfig {
     ProptestConfig {
@@ -41,91 +74,80 @@ proptest! {
 
     #[test]
     fn aba_equals_mass_matrix_solve(raw in raw_state(N_JOINTS)) {
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
-            let nle = nonlinear_effects(model, &mut data, &s.q, &s.v).unwrap().clone();
-            let m = crba(model, &mut data, &s.q).unwrap().clone();
+        on_every_robot(&raw, |name, model, s, data| {
+            let nle = nonlinear_effects(model, data, &s.q, &s.v).unwrap().clone();
+            let m = crba(model, data, &s.q).unwrap().clone();
             let rhs = DVector::from_vec(s.tau.clone()) - &nle;
             let dense = m.clone().cholesky().expect("M is SPD").solve(&rhs);
-            let qdd = aba(model, &mut data, &s.q, &s.v, &s.tau, None).unwrap().clone();
-            let e = rel_err(qdd.as_slice(), dense.as_slice(), 1.0);
-            prop_assert!(e < 1e-9, "{name}: ABA vs M⁻¹(τ−c) rel err {e:e}");
+            let qdd = aba(model, data, &s.q, &s.v, &s.tau, None).unwrap().clone();
+            check_close(qdd.as_slice(), dense.as_slice(), 1e-9, format_args!("{name}: ABA vs M⁻¹(τ−c)"))?;
             // The tree-sparse factorisation gives the same solution.
-            crba(model, &mut data, &s.q).unwrap();
-            factorize_mass_matrix(model, &mut data);
+            crba(model, data, &s.q).unwrap();
+            factorize_mass_matrix(model, data);
             let mut x = rhs.as_slice().to_vec();
-            solve_mass_matrix(model, &data, &mut x).unwrap();
-            let e = rel_err(&x, dense.as_slice(), 1.0);
-            prop_assert!(e < 1e-9, "{name}: LᵀDL solve vs dense Cholesky rel err {e:e}");
-        }
+            solve_mass_matrix(model, data, &mut x).unwrap();
+            check_close(&x, dense.as_slice(), 1e-9, format_args!("{name}: LᵀDL solve vs dense Cholesky"))?;
+            Ok(())
+        })?;
     }
 
     #[test]
     fn rnea_inverts_aba(raw in raw_state(N_JOINTS)) {
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
-            let qdd = aba(model, &mut data, &s.q, &s.v, &s.tau, None).unwrap().clone();
-            let tau = rnea(model, &mut data, &s.q, &s.v, qdd.as_slice(), None).unwrap().clone();
-            let e = rel_err(tau.as_slice(), &s.tau, 1.0);
-            prop_assert!(e < 1e-9, "{name}: RNEA(ABA(τ)) vs τ rel err {e:e}");
-        }
+        on_every_robot(&raw, |name, model, s, data| {
+            let qdd = aba(model, data, &s.q, &s.v, &s.tau, None).unwrap().clone();
+            let tau = rnea(model, data, &s.q, &s.v, qdd.as_slice(), None).unwrap().clone();
+            check_close(tau.as_slice(), &s.tau, 1e-9, format_args!("{name}: RNEA(ABA(τ)) vs τ"))?;
+            Ok(())
+        })?;
     }
 
     #[test]
     fn external_forces_enter_through_the_jacobian_transpose(raw in raw_state(N_JOINTS), f in prop::array::uniform3(-50.0..50.0f64)) {
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
-            forward_kinematics(model, &mut data, &s.q).unwrap();
-            update_frames(model, &mut data);
+        on_every_robot(&raw, |name, model, s, data| {
+            forward_kinematics(model, data, &s.q).unwrap();
+            update_frames(model, data);
             let foot = model.frame_id("RL_foot").unwrap();
             let joint = model.frames[foot].parent_joint;
             let p = data.x_world_frame[foot].translation;
             let mut jac = Matrix3xX::zeros(model.nv);
-            point_jacobian(model, &data, joint, &p, &mut jac).unwrap();
+            point_jacobian(model, data, joint, &p, &mut jac).unwrap();
             let f = Vec3::from(f);
             let mut fext = vec![Force::ZERO; model.njoints()];
             fext[joint] = Force::at_point(f, &p);
             let a: Vec<f64> = s.tau.iter().map(|x| x * 0.1).collect();
-            let with = rnea(model, &mut data, &s.q, &s.v, &a, Some(&fext)).unwrap().clone();
-            let without = rnea(model, &mut data, &s.q, &s.v, &a, None).unwrap().clone();
+            let with = rnea(model, data, &s.q, &s.v, &a, Some(&fext)).unwrap().clone();
+            let without = rnea(model, data, &s.q, &s.v, &a, None).unwrap().clone();
             let expected = without - jac.transpose() * f;
-            let e = rel_err(with.as_slice(), expected.as_slice(), 1.0);
-            prop_assert!(e < 1e-10, "{name}: RNEA with f_ext vs τ − Jᵀf rel err {e:e}");
+            check_close(with.as_slice(), expected.as_slice(), 1e-10, format_args!("{name}: RNEA with f_ext vs τ − Jᵀf"))?;
             // ABA sees the same force.
-            let qdd = aba(model, &mut data, &s.q, &s.v, with.as_slice(), Some(&fext)).unwrap().clone();
-            let e = rel_err(qdd.as_slice(), &a, 1.0);
-            prop_assert!(e < 1e-8, "{name}: ABA with f_ext rel err {e:e}");
-        }
+            let qdd = aba(model, data, &s.q, &s.v, with.as_slice(), Some(&fext)).unwrap().clone();
+            check_close(qdd.as_slice(), &a, 1e-8, format_args!("{name}: ABA with f_ext"))?;
+            Ok(())
+        })?;
     }
 
     #[test]
     fn mass_matrix_is_symmetric_positive_definite(raw in raw_state(N_JOINTS)) {
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
-            let m = crba(model, &mut data, &s.q).unwrap().clone();
+        on_every_robot(&raw, |name, model, s, data| {
+            let m = crba(model, data, &s.q).unwrap().clone();
             let asym = (&m - m.transpose()).abs().max();
             prop_assert!(asym <= 1e-12 * m.abs().max(), "{name}: M not symmetric ({asym:e})");
             let eig = m.clone().symmetric_eigen().eigenvalues;
             let min = eig.min();
             prop_assert!(min > 0.0, "{name}: M has eigenvalue {min:e}");
             // ½ vᵀ M v is the kinetic energy computed body by body.
-            let ke = kinetic_energy(model, &mut data, &s.q, &s.v).unwrap();
+            let ke = kinetic_energy(model, data, &s.q, &s.v).unwrap();
             let v = DVector::from_vec(s.v.clone());
             let quad = 0.5 * v.dot(&(&m * &v));
             prop_assert!((ke - quad).abs() <= 1e-10 * quad.abs().max(1.0), "{name}: KE {ke} vs ½vᵀMv {quad}");
-        }
+            Ok(())
+        })?;
     }
 
     #[test]
     fn jacobians_match_finite_differences(raw in raw_state(N_JOINTS)) {
         let h = 1e-6;
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
+        on_every_robot(&raw, |name, model, s, data| {
             let qp = integrated(model, &s.q, &s.v, h);
             let qm = integrated(model, &s.q, &s.v, -h);
             let poses = |q: &[f64], data: &mut Data| {
@@ -133,100 +155,89 @@ proptest! {
                 update_frames(model, data);
                 data.x_world_frame.clone()
             };
-            let xp = poses(&qp, &mut data);
-            let xm = poses(&qm, &mut data);
-            forward_kinematics_velocity(model, &mut data, &s.q, &s.v).unwrap();
-            update_frames(model, &mut data);
+            let xp = poses(&qp, data);
+            let xm = poses(&qm, data);
+            forward_kinematics_velocity(model, data, &s.q, &s.v).unwrap();
+            update_frames(model, data);
             for frame_name in PROBE_FRAMES {
                 let f = model.frame_id(frame_name).unwrap();
-                let jac = frame_jacobian_dense(model, &data, f);
+                let jac = frame_jacobian_dense(model, data, f);
                 let jv = &jac * DVector::from_vec(s.v.clone());
                 let lin_fd = (xp[f].translation - xm[f].translation) / (2.0 * h);
                 // Angular velocity (world) from the relative rotation over the step.
                 let rel = xp[f].rotation * xm[f].rotation.transpose();
                 let w_fd = log_quaternion_xyzw(matrix_to_quaternion_xyzw(&rel)) / (2.0 * h);
                 let fd = [lin_fd.x, lin_fd.y, lin_fd.z, w_fd.x, w_fd.y, w_fd.z];
-                let e = rel_err(jv.as_slice(), &fd, 1.0);
-                prop_assert!(e < 1e-6, "{name}/{frame_name}: J v vs finite difference rel err {e:e}");
-                let fv = frame_velocity(model, &data, f).to_vector();
-                let e = rel_err(fv.as_slice(), jv.as_slice(), 1.0);
-                prop_assert!(e < 1e-12, "{name}/{frame_name}: frame velocity vs J v rel err {e:e}");
+                check_close(jv.as_slice(), &fd, 1e-6, format_args!("{name}/{frame_name}: J v vs finite difference"))?;
+                let fv = frame_velocity(model, data, f).to_vector();
+                check_close(fv.as_slice(), jv.as_slice(), 1e-12, format_args!("{name}/{frame_name}: frame velocity vs J v"))?;
             }
-        }
+            Ok(())
+        })?;
     }
 
     #[test]
     fn jdot_v_matches_finite_differences(raw in raw_state(N_JOINTS)) {
         // Along q(t) = q ⊕ v t with constant v, d/dt (J v) = J̇ v.
-        let h = 1e-5;
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
-            let vel = |q: &[f64], data: &mut Data, f: usize| {
-                forward_kinematics_velocity(model, data, q, &s.v).unwrap();
-                frame_velocity(model, data, f).linear
-            };
+        on_every_robot(&raw, |name, model, s, data| {
             for frame_name in PROBE_FRAMES {
                 let f = model.frame_id(frame_name).unwrap();
-                let vp = vel(&integrated(model, &s.q, &s.v, h), &mut data, f);
-                let vm = vel(&integrated(model, &s.q, &s.v, -h), &mut data, f);
-                let fd = (vp - vm) / (2.0 * h);
-                forward_kinematics_velocity(model, &mut data, &s.q, &s.v).unwrap();
-                let bias = frame_acceleration_bias(model, &data, f);
-                let e = rel_err(bias.as_slice(), fd.as_slice(), 1.0);
-                prop_assert!(e < 1e-6, "{name}/{frame_name}: J̇v vs finite difference rel err {e:e}");
+                let fd = central(1e-5, |dt| {
+                    let q = integrated(model, &s.q, &s.v, dt);
+                    forward_kinematics_velocity(model, data, &q, &s.v).unwrap();
+                    frame_velocity(model, data, f).linear
+                });
+                forward_kinematics_velocity(model, data, &s.q, &s.v).unwrap();
+                let bias = frame_acceleration_bias(model, data, f);
+                check_close(bias.as_slice(), fd.as_slice(), 1e-6, format_args!("{name}/{frame_name}: J̇v vs finite difference"))?;
             }
-        }
+            Ok(())
+        })?;
     }
 
     #[test]
     fn power_balance_without_gravity(raw in raw_state(N_JOINTS)) {
         // dE/dt = vᵀ τ when gravity is off and nothing dissipates.
-        let h = 1e-5;
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
+        on_every_robot(&raw, |name, model, s, data| {
             data.gravity = Vec3::zeros();
-            let qdd = aba(model, &mut data, &s.q, &s.v, &s.tau, None).unwrap().clone();
+            let qdd = aba(model, data, &s.q, &s.v, &s.tau, None).unwrap().clone();
             let energy_at = |dt: f64, data: &mut Data| {
                 let q = integrated(model, &s.q, &s.v, dt);
                 let v: Vec<f64> = s.v.iter().zip(qdd.iter()).map(|(v, a)| v + a * dt).collect();
                 kinetic_energy(model, data, &q, &v).unwrap()
             };
-            let de = (energy_at(h, &mut data) - energy_at(-h, &mut data)) / (2.0 * h);
+            let de = central(1e-5, |dt| energy_at(dt, data));
             let power: f64 = s.v.iter().zip(&s.tau).map(|(v, t)| v * t).sum();
             let scale = s.v.iter().zip(&s.tau).map(|(v, t)| (v * t).abs()).sum::<f64>().max(1.0);
             prop_assert!((de - power).abs() < 1e-6 * scale, "{name}: dE/dt {de} vs vᵀτ {power}");
-        }
+            Ok(())
+        })?;
     }
 
     #[test]
     fn gravity_torque_is_the_potential_gradient(raw in raw_state(N_JOINTS)) {
-        let h = 1e-6;
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
+        on_every_robot(&raw, |name, model, s, data| {
             let zero = vec![0.0; model.nv];
-            let g = nonlinear_effects(model, &mut data, &s.q, &zero).unwrap().clone();
-            let vp = potential_energy(model, &mut data, &integrated(model, &s.q, &s.v, h)).unwrap();
-            let vm = potential_energy(model, &mut data, &integrated(model, &s.q, &s.v, -h)).unwrap();
-            let dv = (vp - vm) / (2.0 * h);
+            let g = nonlinear_effects(model, data, &s.q, &zero).unwrap().clone();
+            let dv = central(1e-6, |dt| {
+                potential_energy(model, data, &integrated(model, &s.q, &s.v, dt)).unwrap()
+            });
             let gv: f64 = g.iter().zip(&s.v).map(|(a, b)| a * b).sum();
             prop_assert!((dv - gv).abs() < 1e-6 * gv.abs().max(1.0), "{name}: dV/dt {dv} vs g(q)ᵀv {gv}");
-        }
+            Ok(())
+        })?;
     }
 
     #[test]
     fn integrate_then_difference_is_identity(raw in raw_state(N_JOINTS)) {
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
+        on_every_robot(&raw, |name, model, s, _data| {
             let q1 = integrated(model, &s.q, &s.v, 0.5);
             let mut d = vec![0.0; model.nv];
             difference(model, &s.q, &q1, &mut d).unwrap();
             let want: Vec<f64> = s.v.iter().map(|x| x * 0.5).collect();
-            let e = rel_err(&d, &want, 1.0);
-            prop_assert!(e < 1e-12, "{name}: (q ⊕ v) ⊖ q vs v rel err {e:e}");
-        }
+            check_close(&d, &want, 1e-12, format_args!("{name}: (q ⊕ v) ⊖ q vs v"))?;
+            Ok(())
+        })?;
     }
 }
 
@@ -267,23 +278,22 @@ proptest! {
     #[test]
     fn momentum_is_conserved_in_free_flight(raw in raw_state(N_JOINTS)) {
         let h = 1e-3;
-        for (name, model) in models() {
-            let s = State::for_model(model, &raw);
-            let mut data = Data::new(model);
+        on_every_robot(&raw, |name, model, s, data| {
             data.gravity = Vec3::zeros();
             let (mut q, mut v) = (s.q.clone(), s.v.clone());
-            let h0 = spatial_momentum(model, &mut data, &q, &v).unwrap().to_vector();
-            let e0 = kinetic_energy(model, &mut data, &q, &v).unwrap();
+            let h0 = spatial_momentum(model, data, &q, &v).unwrap().to_vector();
+            let e0 = kinetic_energy(model, data, &q, &v).unwrap();
             for _ in 0..200 {
-                rk4_step(model, &mut data, &mut q, &mut v, h);
+                rk4_step(model, data, &mut q, &mut v, h);
             }
-            let h1 = spatial_momentum(model, &mut data, &q, &v).unwrap().to_vector();
-            let e1 = kinetic_energy(model, &mut data, &q, &v).unwrap();
+            let h1 = spatial_momentum(model, data, &q, &v).unwrap().to_vector();
+            let e1 = kinetic_energy(model, data, &q, &v).unwrap();
             let drift = (h1 - h0).norm() / h0.norm().max(1e-3);
             // RK4 without the dexp correction is second order on the group: ~1e-6 at h = 1 ms.
             prop_assert!(drift < 1e-5, "{name}: momentum drift {drift:e} over 0.2 s");
             prop_assert!((e1 - e0).abs() < 1e-6 * e0.max(1e-3), "{name}: energy {e0} -> {e1}");
-        }
+            Ok(())
+        })?;
     }
 }
 

@@ -219,72 +219,45 @@ fn empirical_moments_match_the_uniform() {
     let unc: Vec<EpisodeSample> = (0..N)
         .map(|i| sample(&s, &mut EpisodeRng::new(12, i, 0)))
         .collect();
-    let col = |v: &[EpisodeSample], f: &dyn Fn(&EpisodeSample) -> f64| -> Vec<f64> {
-        v.iter().map(f).collect()
-    };
     let d = &defaults;
-    check_uniform(
-        "static",
-        &col(&def, &|e| e.launcher.static_friction),
-        &d.static_friction,
-    );
+    /// One sampled quantity of an episode.
+    type Column = fn(&EpisodeSample) -> f64;
+    let column = |v: &[EpisodeSample], f: Column| -> Vec<f64> { v.iter().map(f).collect() };
     check_uniform(
         "dynamic",
-        &col(&unc, &|e| e.jumper.dynamic_friction),
+        &column(&unc, |e| e.jumper.dynamic_friction),
         &d.dynamic_friction,
     );
-    check_uniform(
-        "push force x",
-        &col(&def, &|e| e.jumper.push_force[0]),
-        &d.push_force,
-    );
-    check_uniform(
-        "push force z",
-        &col(&def, &|e| e.launcher.push_force[2]),
-        &d.push_force,
-    );
-    check_uniform(
-        "push torque y",
-        &col(&def, &|e| e.jumper.push_torque[1]),
-        &d.push_torque,
-    );
-    check_uniform(
-        "lag",
-        &col(&def, &|e| e.jumper.actuator_lag),
-        &d.actuator_lag,
-    );
-    check_uniform(
-        "com z",
-        &col(&def, &|e| e.launcher.com_offset[2]),
-        &d.com_offset,
-    );
-    check_uniform("kp", &col(&def, &|e| e.jumper.kp_gain), &d.kp_gain);
-    check_uniform("kd", &col(&def, &|e| e.launcher.kd_gain), &d.kd_gain);
-    check_uniform(
-        "mass J",
-        &col(&def, &|e| e.jumper.added_base_mass),
-        &d.added_mass_jumper,
-    );
-    check_uniform(
-        "mass L",
-        &col(&def, &|e| e.launcher.added_base_mass),
-        &d.added_mass_launcher,
-    );
-    check_uniform(
-        "comm delay",
-        &col(&def, &|e| e.launcher.communication_delay),
-        &d.communication_delay,
-    );
-    check_uniform(
-        "stack y",
-        &col(&def, &|e| e.stack_offset_xy[1]),
-        &d.relative_position_offset,
-    );
-    check_uniform(
-        "stack yaw",
-        &col(&def, &|e| e.stack_yaw),
-        &d.relative_yaw_offset,
-    );
+    let with_defaults: [(&str, Column, &Range); 13] = [
+        ("static", |e| e.launcher.static_friction, &d.static_friction),
+        ("push force x", |e| e.jumper.push_force[0], &d.push_force),
+        ("push force z", |e| e.launcher.push_force[2], &d.push_force),
+        ("push torque y", |e| e.jumper.push_torque[1], &d.push_torque),
+        ("lag", |e| e.jumper.actuator_lag, &d.actuator_lag),
+        ("com z", |e| e.launcher.com_offset[2], &d.com_offset),
+        ("kp", |e| e.jumper.kp_gain, &d.kp_gain),
+        ("kd", |e| e.launcher.kd_gain, &d.kd_gain),
+        ("mass J", |e| e.jumper.added_base_mass, &d.added_mass_jumper),
+        (
+            "mass L",
+            |e| e.launcher.added_base_mass,
+            &d.added_mass_launcher,
+        ),
+        (
+            "comm delay",
+            |e| e.launcher.communication_delay,
+            &d.communication_delay,
+        ),
+        (
+            "stack y",
+            |e| e.stack_offset_xy[1],
+            &d.relative_position_offset,
+        ),
+        ("stack yaw", |e| e.stack_yaw, &d.relative_yaw_offset),
+    ];
+    for (name, f, range) in with_defaults {
+        check_uniform(name, &column(&def, f), range);
+    }
     // With the paper's ranges the clamp binds with probability 0.045 / 0.16 = 0.28125.
     let clamped = def
         .iter()

@@ -21,6 +21,13 @@ fn inertial(mass: f64, [ixx, iyy, izz, ixy, ixz, iyz]: [f64; 6]) -> String {
     )
 }
 
+/// Why [`STRICT`] loading refuses `xml`.
+fn strict_error(xml: &str) -> String {
+    Model::from_urdf_str_with(xml, &STRICT)
+        .unwrap_err()
+        .to_string()
+}
+
 const TRUNK: [f64; 6] = [0.02, 0.05, 0.06, 0.0, 0.0, 0.0];
 
 /// A trunk `base` with child link `x` on a joint of `kind` (fixed or revolute about y).
@@ -70,9 +77,7 @@ fn a_dummy_root_link_loads_and_strict_refuses_it() {
             .max()
             < 1e-15
     );
-    let e = Model::from_urdf_str_with(&xml, &STRICT)
-        .unwrap_err()
-        .to_string();
+    let e = strict_error(&xml);
     assert!(
         e.starts_with("link \"base\": inertia violates the triangle inequality"),
         "{e}"
@@ -127,9 +132,7 @@ fn an_impossible_link_inertia_warns_and_is_used_as_given() {
                 Mat3::from_diagonal(&Vec3::new(CAMERA[0], CAMERA[1], CAMERA[2]))
             );
         }
-        let e = Model::from_urdf_str_with(&xml, &STRICT)
-            .unwrap_err()
-            .to_string();
+        let e = strict_error(&xml);
         assert!(
             e.starts_with("link \"x\": inertia violates the triangle inequality"),
             "{e}"
@@ -228,9 +231,7 @@ fn mimic_joints_load_as_independent_joints_or_are_refused_strictly() {
         "{}",
         m.warnings[0]
     );
-    let e = Model::from_urdf_str_with(&xml, &STRICT)
-        .unwrap_err()
-        .to_string();
+    let e = strict_error(&xml);
     assert!(e.starts_with("joint \"f2\": mimics joint \"f1\""), "{e}");
 }
 

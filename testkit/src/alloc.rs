@@ -12,8 +12,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use cojump_core::actuator::PdController;
-use cojump_core::backend::PhysicsBackend;
+use cojump_core::backend::{BackendError, PhysicsBackend, Scene};
 use cojump_core::scenes::hold_gains;
+
+use crate::robots::stack;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
@@ -72,4 +74,18 @@ pub fn repeated_drop_allocations<B: PhysicsBackend>(sim: &mut B) -> usize {
     let before = allocations();
     run(sim);
     allocations() - before
+}
+
+/// The no-allocation check of a backend's step path: [`repeated_drop_allocations`] on the
+/// stack that `new` builds (Robot J 0.2 m up) must be 0. Needs [`Counting`] installed as the
+/// global allocator.
+pub fn assert_repeated_drop_allocates_nothing<B: PhysicsBackend>(
+    new: impl FnOnce(&Scene) -> Result<B, BackendError>,
+) {
+    let mut sim = new(&stack("aliengo", "go1", 0.2)).unwrap();
+    let during = repeated_drop_allocations(&mut sim);
+    assert_eq!(
+        during, 0,
+        "{during} allocations in 300 steps of a repeated drop"
+    );
 }

@@ -116,6 +116,27 @@ pub fn box_tower() -> Scene {
     scene
 }
 
+/// Asserts that `what` (the feet, one robot's feet, …) carry `f` N, within 2 % of `weight` N.
+pub fn assert_carries(what: impl std::fmt::Display, f: f64, weight: f64) {
+    assert!(
+        (f - weight).abs() < 0.02 * weight,
+        "{what} carry {f} N of {weight} N"
+    );
+}
+
+/// Steps `sim` (a world built from [`box_tower`]) `steps` times by `dt`: how far each box's
+/// base moved from where it started, m.
+pub fn box_tower_drift<B: PhysicsBackend + ?Sized>(sim: &mut B, steps: usize, dt: f64) -> [f64; 3] {
+    let q0: Vec<Vec<f64>> = (0..3).map(|r| sim.q(r).to_vec()).collect();
+    for _ in 0..steps {
+        sim.step(dt).unwrap();
+    }
+    core::array::from_fn(|r| {
+        let q = sim.q(r);
+        ((q[0] - q0[r][0]).powi(2) + (q[1] - q0[r][1]).powi(2) + (q[2] - q0[r][2]).powi(2)).sqrt()
+    })
+}
+
 /// Joint torques (model `v` order, base excluded) that drive every calf of `m` at full effort
 /// towards its upper limit.
 pub fn calf_limit_torques(m: &Model) -> Vec<f64> {

@@ -140,16 +140,44 @@ pub fn record_jump<B: PhysicsBackend>(
     rec
 }
 
-/// After a stretch of zero actions ending in `o`: the launcher's base sagged less than 8 cm
-/// from its height `ql0` at reset, both robots are upright (projected gravity z < −0.98) and
-/// every foot of Robot J carries more than 5 N.
+/// Steps `env` 100 times with zero actions (2 s), checking that no step ends the episode and
+/// handing each step's output to `each`: Robot L's base height before the first step and the
+/// last step's output (what [`assert_stack_still_standing`] takes).
+pub fn zero_action_steps<B: PhysicsBackend>(
+    env: &mut CojumpEnv<B>,
+    mut each: impl FnMut(&StepOutput),
+) -> (f64, StepOutput) {
+    let zero = [0.0f32; 12];
+    let ql0 = env.backend().q(LAUNCHER)[2];
+    let mut last = None;
+    for i in 0..100 {
+        let o = env.step(&zero, &zero).unwrap();
+        assert!(!o.terminated && !o.truncated, "step {i} ended the episode");
+        each(&o);
+        last = Some(o);
+    }
+    (ql0, last.unwrap())
+}
+
+/// After a stretch of zero actions ending in `o`: Robot J's base is still on Robot L's (less
+/// than 10 cm off its centre horizontally, more than 0.3 m above it), the launcher's base
+/// sagged less than 8 cm from its height `ql0` at reset, both robots are upright (projected
+/// gravity z < −0.98) and every foot of Robot J carries more than 5 N. Returns Robot J's
+/// horizontal offset, m.
 pub fn assert_stack_still_standing<B: PhysicsBackend>(
     env: &CojumpEnv<B>,
     o: &StepOutput,
     ql0: f64,
-) {
+) -> f64 {
     let b = env.backend();
-    let ql = b.q(LAUNCHER);
+    let (ql, qj) = (b.q(LAUNCHER), b.q(JUMPER));
+    let dxy = ((qj[0] - ql[0]).powi(2) + (qj[1] - ql[1]).powi(2)).sqrt();
+    assert!(dxy < 0.1, "jumper {dxy} m off the launcher's centre");
+    assert!(
+        qj[2] - ql[2] > 0.3,
+        "jumper base {} above launcher's",
+        qj[2] - ql[2]
+    );
     assert!(
         (ql[2] - ql0).abs() < 0.08,
         "launcher sagged {} m",
@@ -161,6 +189,7 @@ pub fn assert_stack_still_standing<B: PhysicsBackend>(
     }
     let feet = b.contacts(JUMPER).feet;
     assert!(feet.iter().all(|f| f.z > 5.0), "jumper feet loads {feet:?}");
+    dxy
 }
 
 /// The scripted jump went up once and came down: Robot J's phases are Initial → Flight →

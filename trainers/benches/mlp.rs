@@ -11,11 +11,38 @@
 use std::time::Instant;
 
 use cojump_trainers::mlp::{par_for_threads, Adam, AdamConfig, Mlp, PAPER_HIDDEN};
+use faer::prelude::ReborrowMut;
 use rand_pcg::Pcg64Mcg;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
+}
+
+/// Times faer's GEMM `out = a · b` on `t` threads (median of `reps`, at least 3) and prints it
+/// as the reference GEMM `label`.
+fn reference_gemm(
+    label: &str,
+    t: usize,
+    reps: usize,
+    mut out: faer::MatMut<f32>,
+    a: faer::MatRef<f32>,
+    b: faer::MatRef<f32>,
+) {
+    let par = par_for_threads(t);
+    let mut times = Vec::new();
+    for _ in 0..reps.max(3) {
+        let t0 = Instant::now();
+        faer::linalg::matmul::matmul(out.rb_mut(), faer::Accum::Replace, a, b, 1.0f32, par);
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    let s = median(times);
+    let flop = 2.0 * (out.nrows() * out.ncols() * a.ncols()) as f64;
+    println!(
+        "reference faer GEMM {label}, {t} thread(s): {:.1} ms = {:.1} GFLOP/s",
+        s * 1e3,
+        flop / s * 1e-9
+    );
 }
 
 fn main() {
@@ -32,59 +59,24 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
-    // Reference: faer's own GEMM at the paper's widest layer, to show what the machine gives now.
+    // Reference: faer's own GEMM at the paper's widest layer, to show what the machine gives
+    // now, then the backward's weight-gradient GEMM: dW (512×512) = D (512×batch) · Xᵀ.
+    let (m, k) = (512usize, 512usize);
+    let (a, b) = (vec![0.5f32; m * k], vec![0.25f32; k * batch]);
+    let (d, x) = (vec![0.5f32; m * batch], vec![0.25f32; k * batch]);
+    let mut c = vec![0.0f32; m * batch];
+    let mut w = vec![0.0f32; m * k];
     for &t in &threads {
-        let par = par_for_threads(t);
-        let (m, k) = (512usize, 512usize);
-        let a = vec![0.5f32; m * k];
-        let b = vec![0.25f32; k * batch];
-        let mut c = vec![0.0f32; m * batch];
-        let mut times = Vec::new();
-        for _ in 0..reps.max(3) {
-            let t0 = Instant::now();
-            faer::linalg::matmul::matmul(
-                faer::MatMut::from_column_major_slice_mut(&mut c, m, batch),
-                faer::Accum::Replace,
-                faer::MatRef::from_column_major_slice(&a, m, k),
-                faer::MatRef::from_column_major_slice(&b, k, batch),
-                1.0f32,
-                par,
-            );
-            times.push(t0.elapsed().as_secs_f64());
-        }
-        let s = median(times);
-        println!(
-            "reference faer GEMM 512×512 · 512×{batch}, {t} thread(s): {:.1} ms = {:.1} GFLOP/s",
-            s * 1e3,
-            2.0 * (m * k * batch) as f64 / s * 1e-9
-        );
+        let a = faer::MatRef::from_column_major_slice(&a, m, k);
+        let b = faer::MatRef::from_column_major_slice(&b, k, batch);
+        let c = faer::MatMut::from_column_major_slice_mut(&mut c, m, batch);
+        reference_gemm(&format!("512×512 · 512×{batch}"), t, reps, c, a, b);
     }
-    // The backward's weight-gradient GEMM: dW (512×512) = D (512×batch) · Xᵀ (batch×512).
     for &t in &threads {
-        let par = par_for_threads(t);
-        let (m, k) = (512usize, 512usize);
-        let d = vec![0.5f32; m * batch];
-        let x = vec![0.25f32; k * batch];
-        let mut w = vec![0.0f32; m * k];
-        let mut times = Vec::new();
-        for _ in 0..reps.max(3) {
-            let t0 = Instant::now();
-            faer::linalg::matmul::matmul(
-                faer::MatMut::from_column_major_slice_mut(&mut w, m, k),
-                faer::Accum::Replace,
-                faer::MatRef::from_column_major_slice(&d, m, batch),
-                faer::MatRef::from_column_major_slice(&x, k, batch).transpose(),
-                1.0f32,
-                par,
-            );
-            times.push(t0.elapsed().as_secs_f64());
-        }
-        let s = median(times);
-        println!(
-            "reference faer GEMM dW 512×{batch} · {batch}×512, {t} thread(s): {:.1} ms = {:.1} GFLOP/s",
-            s * 1e3,
-            2.0 * (m * k * batch) as f64 / s * 1e-9
-        );
+        let d = faer::MatRef::from_column_major_slice(&d, m, batch);
+        let xt = faer::MatRef::from_column_major_slice(&x, k, batch).transpose();
+        let w = faer::MatMut::from_column_major_slice_mut(&mut w, m, k);
+        reference_gemm(&format!("dW 512×{batch} · {batch}×512"), t, reps, w, d, xt);
     }
     println!();
     println!(

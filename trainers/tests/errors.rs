@@ -23,6 +23,15 @@ struct Broken {
     nan_reward: bool,
 }
 
+/// `bad` in place of `good` when `spoil` is set.
+fn spoiled<'a, T>(spoil: bool, bad: &'a [T], good: &'a [T]) -> &'a [T] {
+    if spoil {
+        bad
+    } else {
+        good
+    }
+}
+
 impl MultiAgentVecEnv for Broken {
     type Error = Never;
     fn num_envs(&self) -> usize {
@@ -47,11 +56,7 @@ impl MultiAgentVecEnv for Broken {
         self.inner.step(actions)
     }
     fn obs(&self, a: usize) -> &[f32] {
-        if self.nan_obs {
-            &[f32::NAN; 24]
-        } else {
-            self.inner.obs(a)
-        }
+        spoiled(self.nan_obs, &[f32::NAN; 24], self.inner.obs(a))
     }
     fn state(&self) -> &[f32] {
         let s = self.inner.state();
@@ -62,11 +67,7 @@ impl MultiAgentVecEnv for Broken {
         }
     }
     fn rewards(&self, a: usize) -> &[f64] {
-        if self.nan_reward {
-            &[f64::NAN; 8]
-        } else {
-            self.inner.rewards(a)
-        }
+        spoiled(self.nan_reward, &[f64::NAN; 8], self.inner.rewards(a))
     }
     fn terminated(&self) -> &[bool] {
         self.inner.terminated()

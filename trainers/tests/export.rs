@@ -7,6 +7,30 @@ use cojump_core::policy::{MlpPolicy, Policy};
 use cojump_trainers::{Mode, MultiAgentVecEnv, PpoConfig, Trainer};
 use common::PointEnv;
 
+/// A trainer on `env` (16-unit critic, 8-step rollouts) after `iterations` updates, so the
+/// normaliser and weights are not at their initial values.
+fn trained(
+    env: &mut PointEnv,
+    mode: Mode,
+    actor_hidden: Vec<usize>,
+    seed: u64,
+    iterations: usize,
+) -> Trainer {
+    let config = PpoConfig {
+        mode,
+        actor_hidden,
+        critic_hidden: vec![16],
+        rollout: 8,
+        seed,
+        ..PpoConfig::default()
+    };
+    let mut t = Trainer::new(config, &*env).unwrap();
+    for _ in 0..iterations {
+        t.iterate(env).unwrap();
+    }
+    t
+}
+
 #[test]
 fn exported_policy_matches_trainer_mean_actions() {
     for (mode, agents, hidden) in [
@@ -14,19 +38,7 @@ fn exported_policy_matches_trainer_mean_actions() {
         (Mode::Ppo, 1, vec![512, 512, 256, 128]),
     ] {
         let mut env = PointEnv::new(32, agents, 10, 3);
-        let config = PpoConfig {
-            mode,
-            actor_hidden: hidden.clone(),
-            critic_hidden: vec![16],
-            rollout: 8,
-            seed: 5,
-            ..PpoConfig::default()
-        };
-        let mut t = Trainer::new(config, &env).unwrap();
-        // Train a little so the normaliser and weights are not at their initial values.
-        for _ in 0..3 {
-            t.iterate(&mut env).unwrap();
-        }
+        let mut t = trained(&mut env, mode, hidden.clone(), 5, 3);
         for a in 0..agents {
             let bytes = t.export_policy(a).unwrap().to_bytes();
             let mut p = MlpPolicy::from_bytes(&bytes).unwrap();
@@ -50,18 +62,7 @@ fn exported_policy_matches_trainer_mean_actions() {
 #[test]
 fn policies_are_read_from_a_checkpoint_without_its_env() {
     let mut env = PointEnv::new(16, 2, 10, 3);
-    let config = PpoConfig {
-        mode: Mode::Mappo,
-        actor_hidden: vec![32, 16],
-        critic_hidden: vec![16],
-        rollout: 8,
-        seed: 9,
-        ..PpoConfig::default()
-    };
-    let mut t = Trainer::new(config, &env).unwrap();
-    for _ in 0..2 {
-        t.iterate(&mut env).unwrap();
-    }
+    let t = trained(&mut env, Mode::Mappo, vec![32, 16], 9, 2);
     let dir = std::env::temp_dir().join(format!("cojump-read-policies-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("ck.safetensors");

@@ -12,6 +12,7 @@ use cojump_core::spatial::Vec3;
 use cojump_core::{Data, LegMap, Model};
 use cojump_mujoco::{MjcfOptions, MujocoBackend, MujocoSettings};
 use cojump_native::NativeBackend;
+use cojump_testkit::bodies::assert_carries;
 use cojump_testkit::rng::Rng;
 use cojump_testkit::robot;
 use cojump_testkit::robots::{stack, standing_robot};
@@ -285,10 +286,7 @@ fn compare_rest(scene: &Scene, names: &[&str], seconds: f64) {
         );
     }
     for (what, f) in [("native", fn_), ("mujoco", fm)] {
-        assert!(
-            (f - weight).abs() < 0.02 * weight,
-            "{label} {what}: feet carry {f} N of {weight} N"
-        );
+        assert_carries(format_args!("{label} {what}: feet"), f, weight);
     }
 }
 

@@ -4,18 +4,12 @@
 #![cfg(feature = "ffi")]
 
 use cojump_mujoco::MujocoBackend;
-use cojump_testkit::alloc::{repeated_drop_allocations, Counting};
-use cojump_testkit::robots::stack;
+use cojump_testkit::alloc::{assert_repeated_drop_allocates_nothing, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
 #[test]
 fn stepping_allocates_nothing_after_warm_up() {
-    let mut sim = MujocoBackend::new(&stack("aliengo", "go1", 0.2)).unwrap();
-    let during = repeated_drop_allocations(&mut sim);
-    assert_eq!(
-        during, 0,
-        "{during} allocations in 300 steps of a repeated drop"
-    );
+    assert_repeated_drop_allocates_nothing(MujocoBackend::new);
 }

@@ -8,7 +8,7 @@ use cojump_core::spatial::{Inertia, Se3, Vec3};
 use cojump_core::Force;
 use cojump_mujoco::MujocoBackend;
 use cojump_testkit::bodies::{
-    box_on_ground, refuses_infinite_wrench, refuses_nan_q, refuses_nan_tau,
+    assert_carries, box_on_ground, refuses_infinite_wrench, refuses_nan_q, refuses_nan_tau,
 };
 use cojump_testkit::robot;
 use cojump_testkit::robots::{stack, standing_robot};
@@ -158,7 +158,7 @@ fn dynamics_params_change_the_load_on_the_feet() {
         }
     }
     let w = sim.model(0).mass() * G;
-    assert!((fz - w).abs() < 0.02 * w, "feet carry {fz} of {w}");
+    assert_carries("feet", fz, w);
 }
 
 #[test]

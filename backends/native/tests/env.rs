@@ -9,7 +9,7 @@ use cojump_core::task::phase::Phase;
 use cojump_native::NativeBackend;
 use cojump_testkit::task::{
     assert_one_jump, assert_stack_still_standing, one_jump_settings, record_jump, scripted_jump,
-    stack_env, standing_start, upright_start,
+    stack_env, standing_start, upright_start, zero_action_steps,
 };
 
 fn make_env(settings: EnvSettings, seed: u64, env: u64) -> CojumpEnv<NativeBackend> {
@@ -68,30 +68,13 @@ fn zero_actions_for_two_seconds_keep_both_robots_standing() {
     // own test.
     let params = upright_start();
     env.reset(&params).unwrap();
-    let zero = [0.0f32; 12];
-    let ql0 = env.backend().q(LAUNCHER)[2];
-    let mut out = None;
-    for i in 0..100 {
-        let o = env.step(&zero, &zero).unwrap();
-        assert!(!o.terminated && !o.truncated, "step {i} ended the episode");
+    let (ql0, o) = zero_action_steps(&mut env, |o| {
         assert!(finite(&o.state) && o.reward_l.is_finite() && o.reward_j.is_finite());
-        out = Some(o);
-    }
-    let o = out.unwrap();
+    });
     assert_eq!(
         env.phase(JUMPER),
         Phase::Initial,
         "the jumper never took off"
-    );
-    let b = env.backend();
-    use cojump_core::backend::PhysicsBackend;
-    let (ql, qj) = (b.q(LAUNCHER), b.q(JUMPER));
-    let dxy = ((qj[0] - ql[0]).powi(2) + (qj[1] - ql[1]).powi(2)).sqrt();
-    assert!(dxy < 0.1, "jumper {dxy} m off the launcher's centre");
-    assert!(
-        qj[2] - ql[2] > 0.3,
-        "jumper base {} above launcher's",
-        qj[2] - ql[2]
     );
     assert_stack_still_standing(&env, &o, ql0);
 }

@@ -3,18 +3,12 @@
 //! the board, where the contact count changes every few steps).
 
 use cojump_native::NativeBackend;
-use cojump_testkit::alloc::{repeated_drop_allocations, Counting};
-use cojump_testkit::robots::stack;
+use cojump_testkit::alloc::{assert_repeated_drop_allocates_nothing, Counting};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
 #[test]
 fn stepping_allocates_nothing_after_warm_up() {
-    let mut sim = NativeBackend::new(&stack("aliengo", "go1", 0.2)).unwrap();
-    let during = repeated_drop_allocations(&mut sim);
-    assert_eq!(
-        during, 0,
-        "{during} allocations in 300 steps of a repeated drop"
-    );
+    assert_repeated_drop_allocates_nothing(NativeBackend::new);
 }

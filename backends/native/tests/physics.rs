@@ -9,8 +9,9 @@ use cojump_core::spatial::Vec3;
 use cojump_core::Data;
 use cojump_native::NativeBackend;
 use cojump_testkit::bodies::{
-    box_scene, box_tower, calf_limit_torques, pd_step, refuses_infinite_wrench, refuses_nan_q,
-    refuses_nan_tau, slide_distance, stance_pds, with_friction,
+    assert_carries, box_scene, box_tower, box_tower_drift, calf_limit_torques, pd_step,
+    refuses_infinite_wrench, refuses_nan_q, refuses_nan_tau, slide_distance, stance_pds,
+    with_friction,
 };
 use cojump_testkit::robot;
 use cojump_testkit::robots::{stack, standing_robot};
@@ -139,16 +140,8 @@ fn dropped_box_never_gains_energy_and_rests_shallow() {
 
 #[test]
 fn three_stacked_boxes_stay_put() {
-    let scene = box_tower();
-    let mut sim = NativeBackend::new(&scene).unwrap();
-    let q0: Vec<Vec<f64>> = (0..3).map(|r| sim.q(r).to_vec()).collect();
-    for _ in 0..2000 {
-        sim.step(DT).unwrap();
-    }
-    for r in 0..3 {
-        let q = sim.q(r);
-        let d = ((q[0] - q0[r][0]).powi(2) + (q[1] - q0[r][1]).powi(2) + (q[2] - q0[r][2]).powi(2))
-            .sqrt();
+    let mut sim = NativeBackend::new(&box_tower()).unwrap();
+    for (r, d) in box_tower_drift(&mut sim, 2000, DT).into_iter().enumerate() {
         assert!(d < 2e-3, "box {r} moved {d} m in 10 s");
     }
     let f0 = sim.contacts(0).total().z;
@@ -194,7 +187,7 @@ fn go1_holds_its_standing_height() {
     });
     let fz: f64 = sim.contacts(0).feet.iter().map(|f| f.z).sum();
     let w = sim.model(0).mass() * G;
-    assert!((fz - w).abs() < 0.02 * w, "feet carry {fz} N of {w} N");
+    assert_carries("feet", fz, w);
 }
 
 #[test]
@@ -247,10 +240,7 @@ fn jumpers_stand_on_launcher_boards() {
         );
         let jumper_feet: f64 = sim.contacts(JUMPER).feet.iter().map(|f| f.z).sum();
         let wj = sim.model(JUMPER).mass() * G;
-        assert!(
-            (jumper_feet - wj).abs() < 0.02 * wj,
-            "{l}/{j}: jumper feet carry {jumper_feet} of {wj}"
-        );
+        assert_carries(format_args!("{l}/{j}: jumper feet"), jumper_feet, wj);
     }
 }
 

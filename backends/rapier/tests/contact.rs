@@ -13,7 +13,7 @@ use cojump_core::spatial::{Se3, Vec3};
 use cojump_rapier::RapierBackend;
 // `box_scene(z, mu)`: one 2 kg, 20 cm box on the ground, friction `mu` everywhere (rapier
 // uses one coefficient, the static one).
-use cojump_testkit::bodies::{box_scene, box_tower, slide_distance};
+use cojump_testkit::bodies::{box_scene, box_tower, box_tower_drift, slide_distance};
 
 const DT: f64 = 0.005;
 const G: f64 = 9.81;
@@ -128,19 +128,10 @@ fn incline_sticks_below_the_friction_angle_and_slides_above() {
 
 #[test]
 fn three_stacked_boxes_stay_put_and_pass_the_load_down() {
-    let scene = box_tower();
-    let mut sim = RapierBackend::new(&scene).unwrap();
-    let q0: Vec<Vec<f64>> = (0..3).map(|r| sim.q(r).to_vec()).collect();
-    for _ in 0..1000 {
-        sim.step(DT).unwrap();
-    }
-    let mut worst = 0.0f64;
-    for r in 0..3 {
-        let q = sim.q(r);
-        let d = ((q[0] - q0[r][0]).powi(2) + (q[1] - q0[r][1]).powi(2) + (q[2] - q0[r][2]).powi(2))
-            .sqrt();
-        worst = worst.max(d);
-    }
+    let mut sim = RapierBackend::new(&box_tower()).unwrap();
+    let worst = box_tower_drift(&mut sim, 1000, DT)
+        .into_iter()
+        .fold(0.0f64, f64::max);
     // Net vertical contact force on each box is its own weight.
     let net: Vec<f64> = (0..3).map(|r| sim.contacts(r).total().z).collect();
     println!("three boxes, 5 s: moved at most {worst:.2e} m; net contact force per box {net:.3?} N (m g = {})", 3.0 * G);

@@ -10,33 +10,20 @@ use cojump_native::NativeBackend;
 use cojump_rapier::RapierBackend;
 use cojump_testkit::task::{
     assert_one_jump, assert_stack_still_standing, no_settling, one_jump_settings, record_jump,
-    stack_env, standing_start, JumpRecord,
+    stack_env, standing_start, zero_action_steps, JumpRecord,
 };
 
 #[test]
 fn zero_actions_keep_both_robots_standing_with_randomised_dynamics() {
     let mut env = stack_env(RapierBackend::new, EnvSettings::default(), 3, 0);
     env.reset(&no_settling()).unwrap();
-    let zero = [0.0f32; 12];
-    let ql0 = env.backend().q(LAUNCHER)[2];
-    let mut last = None;
-    for i in 0..100 {
-        let o = env.step(&zero, &zero).unwrap();
-        assert!(!o.terminated && !o.truncated, "step {i} ended the episode");
-        last = Some(o);
-    }
-    let o = last.unwrap();
+    let (ql0, o) = zero_action_steps(&mut env, |_| {});
     assert_eq!(env.phase(JUMPER), Phase::Initial);
-    let b = env.backend();
-    let (ql, qj) = (b.q(LAUNCHER), b.q(JUMPER));
-    let dxy = ((qj[0] - ql[0]).powi(2) + (qj[1] - ql[1]).powi(2)).sqrt();
+    let dxy = assert_stack_still_standing(&env, &o, ql0);
     println!(
         "rapier, 2 s of zero actions: jumper {dxy:.3} m off the launcher centre, launcher sag {:.3} m",
-        ql0 - ql[2]
+        ql0 - env.backend().q(LAUNCHER)[2]
     );
-    assert!(dxy < 0.1, "jumper {dxy} m off the launcher's centre");
-    assert!(qj[2] - ql[2] > 0.3);
-    assert_stack_still_standing(&env, &o, ql0);
 }
 
 /// The native env test's scripted crouch-and-extend jump on the backend `factory` builds.

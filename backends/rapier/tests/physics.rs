@@ -11,7 +11,9 @@ use cojump_core::spatial::Vec3;
 use cojump_core::{Data, Force, LegMap};
 use cojump_native::NativeBackend;
 use cojump_rapier::RapierBackend;
-use cojump_testkit::bodies::{calf_limit_torques, pd_step, refuses_nan_q, stance_pds};
+use cojump_testkit::bodies::{
+    assert_carries, calf_limit_torques, pd_step, refuses_nan_q, stance_pds,
+};
 use cojump_testkit::robots::{stack, standing_robot};
 
 const DT: f64 = 0.005;
@@ -202,7 +204,7 @@ fn go1_rests_at_the_native_height_on_its_feet() {
         (hr[0] - hn[0]) * 1e3,
         feet / w
     );
-    assert!((feet - w).abs() < 0.02 * w, "feet carry {feet} N of {w} N");
+    assert_carries("feet", feet, w);
     assert!(
         (hr[0] - hn[0]).abs() < 2e-3,
         "Go1 rests {} mm from the native height",
@@ -223,10 +225,7 @@ fn cojump_stacks_rest_at_the_native_heights() {
             "{l}/{j} rest: launcher base rapier {:.5} native {:.5} ({:+.2} mm); jumper base rapier {:.5} native {:.5} ({:+.2} mm); launcher feet carry {:.4} (native {:.4}) of the total weight",
             hr[0], hn[0], (hr[0] - hn[0]) * 1e3, hr[1], hn[1], (hr[1] - hn[1]) * 1e3, feet / w, feet_n / w
         );
-        assert!(
-            (feet - w).abs() < 0.02 * w,
-            "{l}/{j}: launcher feet carry {feet} N of {w} N"
-        );
+        assert_carries(format_args!("{l}/{j}: launcher feet"), feet, w);
         for r in [LAUNCHER, JUMPER] {
             assert!(
                 (hr[r] - hn[r]).abs() < 2e-3,
@@ -271,10 +270,7 @@ fn jumper_dropped_onto_the_board_settles() {
     );
     let wj = sim.model(JUMPER).mass() * G;
     let sum: f64 = jumper_feet.iter().sum();
-    assert!(
-        (sum - wj).abs() < 0.02 * wj,
-        "jumper feet carry {sum} of {wj}"
-    );
+    assert_carries("jumper feet", sum, wj);
 }
 
 #[test]
@@ -307,7 +303,7 @@ fn added_base_mass_is_carried_by_the_feet() {
         "added 2 kg: feet carry {fz:.2} N of {w:.2} N, front share {:.3}",
         front / fz
     );
-    assert!((fz - w).abs() < 0.02 * w, "feet carry {fz} N of {w} N");
+    assert_carries("feet", fz, w);
     assert!(
         front > 0.5 * fz,
         "front feet carry {front} of {fz} with the CoM moved forward"
