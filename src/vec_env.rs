@@ -326,8 +326,15 @@ impl VecEnv<NativeBackend> {
         seed: u64,
         num_threads: usize,
     ) -> Result<Self, VecEnvError> {
-        let new = native_factory;
-        Self::with_factory(launcher, jumper, settings, num_envs, seed, num_threads, new)
+        Self::with_factory(
+            launcher,
+            jumper,
+            settings,
+            num_envs,
+            seed,
+            num_threads,
+            native_factory,
+        )
     }
 }
 
