@@ -4,6 +4,8 @@
 
 use std::path::PathBuf;
 
+use cojump_testkit::cli::write;
+
 use cojump::config::{key_paths, ConfigError, TaskConfig, DEFAULT_PRESET, PRESETS};
 use cojump::core::curriculum::CurriculaSettings;
 use cojump::core::task::env::EnvSettings;
@@ -39,12 +41,26 @@ fn every_task_config_file_is_an_embedded_valid_preset() {
     assert!(PRESETS.iter().any(|p| p.0 == DEFAULT_PRESET));
 }
 
+/// The embedded preset `name`, checked to hold `env` and `curriculum` on the default robots.
+fn preset_with(name: &str, env: EnvSettings, curriculum: CurriculaSettings) -> TaskConfig {
+    let cfg = TaskConfig::preset(name).unwrap();
+    assert_eq!(cfg.env, env, "{name}: env");
+    assert_eq!(cfg.curriculum, curriculum, "{name}: curriculum");
+    assert_eq!(
+        cfg.robots,
+        cojump::config::RobotsConfig::default(),
+        "{name}: robots"
+    );
+    cfg
+}
+
 #[test]
 fn the_base_preset_spells_out_every_key_and_equals_the_defaults() {
-    let base = TaskConfig::preset("aliengo-go1-base").unwrap();
-    assert_eq!(base.env, EnvSettings::default());
-    assert_eq!(base.curriculum, CurriculaSettings::default());
-    assert_eq!(base.robots, cojump::config::RobotsConfig::default());
+    preset_with(
+        "aliengo-go1-base",
+        EnvSettings::default(),
+        CurriculaSettings::default(),
+    );
     let text = PRESETS
         .iter()
         .find(|p| p.0 == "aliengo-go1-base")
@@ -64,10 +80,11 @@ fn the_base_preset_spells_out_every_key_and_equals_the_defaults() {
 
 #[test]
 fn the_paper_literal_preset_is_the_papers_reading() {
-    let paper = TaskConfig::preset("paper-literal").unwrap();
-    assert_eq!(paper.env, EnvSettings::paper());
-    assert_eq!(paper.curriculum, CurriculaSettings::paper());
-    assert_eq!(paper.robots, cojump::config::RobotsConfig::default());
+    let paper = preset_with(
+        "paper-literal",
+        EnvSettings::paper(),
+        CurriculaSettings::paper(),
+    );
     // Its trainer is the paper's: the hyper-parameter table, the paper's networks.
     let (s, ppo) = cojump::cli::train::TrainSettings::from_config(&paper).unwrap();
     let want = cojump::trainers::PpoConfig {
@@ -175,7 +192,7 @@ fn derived_presets_change_only_what_they_state() {
 fn refused(text: &str) -> String {
     let dir = tmp_dir("bad");
     let p = dir.join("bad.toml");
-    std::fs::write(&p, text).unwrap();
+    write(&p, text);
     match TaskConfig::load(p.to_str().unwrap()) {
         Ok(_) => panic!("accepted:\n{text}"),
         Err(e) => {
@@ -236,16 +253,14 @@ fn extends_and_robot_paths_resolve_against_the_files_folder() {
         dir.join("robots/my-go2.urdf"),
     )
     .unwrap();
-    std::fs::write(
+    write(
         dir.join("mid.toml"),
         "extends = \"aliengo-go1-base\"\n[robots]\njumper = \"robots/my-go2.urdf\"\n[env.jumper]\nkp = 35.0\n",
-    )
-    .unwrap();
-    std::fs::write(
+    );
+    write(
         dir.join("top.toml"),
         "name = \"top\"\nextends = \"mid.toml\"\n[env.jumper]\nkd = 1.0\n[env.reward.jumper]\nsuccess = 99.0\n",
-    )
-    .unwrap();
+    );
     let cfg = TaskConfig::load(dir.join("top.toml").to_str().unwrap()).unwrap();
     assert_eq!(cfg.name, "top");
     assert_eq!((cfg.env.jumper.kp, cfg.env.jumper.kd), (35.0, 1.0));
@@ -262,8 +277,8 @@ fn extends_and_robot_paths_resolve_against_the_files_folder() {
     let (_, jumper) = cfg.models().unwrap();
     assert_eq!(jumper.name, "go2");
 
-    std::fs::write(dir.join("a.toml"), "extends = \"b.toml\"\n").unwrap();
-    std::fs::write(dir.join("b.toml"), "extends = \"a.toml\"\n").unwrap();
+    write(dir.join("a.toml"), "extends = \"b.toml\"\n");
+    write(dir.join("b.toml"), "extends = \"a.toml\"\n");
     match TaskConfig::load(dir.join("a.toml").to_str().unwrap()) {
         Err(ConfigError::Cycle { chain }) => assert_eq!(chain.len(), 3, "{chain:?}"),
         other => panic!("{other:?}"),

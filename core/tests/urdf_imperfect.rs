@@ -7,6 +7,7 @@ use cojump_core::model::{balanced_inertia, check_inertia, principal_moments, Ine
 use cojump_core::spatial::{Inertia, Mat3, Se3, Vec3};
 use cojump_core::urdf::UrdfOptions;
 use cojump_core::{Model, Shape};
+use cojump_testkit::cli::write;
 use proptest::prelude::*;
 
 const STRICT: UrdfOptions = UrdfOptions {
@@ -303,23 +304,18 @@ fn mesh_collisions_become_their_bounding_box_when_the_file_is_there() {
     // A ROS-style package: pkg/urdf/r.urdf with package://pkg/meshes/... paths.
     let dir = scratch("mesh");
     let pkg = dir.join("pkg");
-    std::fs::create_dir_all(pkg.join("meshes")).unwrap();
-    std::fs::create_dir_all(pkg.join("urdf")).unwrap();
-    std::fs::write(
+    write(
         pkg.join("meshes/foot.stl"),
         binary_stl([-0.01, -0.02, -0.03], [0.03, 0.02, 0.01]),
-    )
-    .unwrap();
-    std::fs::write(
+    );
+    write(
         pkg.join("meshes/shin.obj"),
         "# obj\nv 0 0 0\nv 0.1 0.2 0.4\nvn 0 0 1\nv 0.05 -0.2 0.1\nf 1 2 3\n",
-    )
-    .unwrap();
-    std::fs::write(
+    );
+    write(
         pkg.join("meshes/plate.stl"),
         "solid p\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid p\n",
-    )
-    .unwrap();
+    );
     let xml = format!(
         r#"<robot name="r"><link name="base">{}
         <collision name="foot"><origin xyz="1 0 0"/><geometry><mesh filename="package://pkg/meshes/foot.stl" scale="2 1 1"/></geometry></collision>
@@ -330,7 +326,7 @@ fn mesh_collisions_become_their_bounding_box_when_the_file_is_there() {
         inertial(1.0, TRUNK)
     );
     let urdf = pkg.join("urdf/r.urdf");
-    std::fs::write(&urdf, &xml).unwrap();
+    write(&urdf, &xml);
     let m = Model::from_urdf_file(&urdf).unwrap();
     let geom = |n: &str| m.geometries.iter().find(|g| g.name == n);
     let close = |a: Vec3, b: Vec3| (a - b).norm() < 1e-6;
@@ -368,8 +364,7 @@ fn mesh_collisions_become_their_bounding_box_when_the_file_is_there() {
     warned("gone", "skipped (file not found)");
     warned("dae", "skipped (file not found)");
     // Found through package_dirs when the file is read from elsewhere, and the format is named.
-    std::fs::create_dir_all(dir.join("other")).unwrap();
-    std::fs::write(dir.join("other/x.dae"), "<COLLADA/>").unwrap();
+    write(dir.join("other/x.dae"), "<COLLADA/>");
     let options = UrdfOptions {
         package_dirs: vec![dir.clone()],
         ..UrdfOptions::default()

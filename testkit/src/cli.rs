@@ -27,6 +27,16 @@ pub fn scratch(test: &str, name: &str) -> PathBuf {
     d
 }
 
+/// Writes `contents` to `path`, creating its folders; a test fixture, so a failure panics
+/// naming the path.
+pub fn write(path: impl AsRef<Path>, contents: impl AsRef<[u8]>) {
+    let path = path.as_ref();
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    }
+    std::fs::write(path, contents).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+}
+
 /// An interpreter that can `import {modules}`: `$var` or else `default`. `None` (with a
 /// `SKIPPED` line on stderr) where there is none, so that the test passes without it; a panic
 /// instead where `$require` is set (CI, where the reference must run). `setup` is the script

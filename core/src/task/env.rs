@@ -330,9 +330,8 @@ struct Agent {
     target_model: Vec<f64>,
     target_lagged: Vec<f64>,
     tau: Vec<f64>,
-    action: [f64; 12],
-    action_prev: [f64; 12],
-    action_prev2: [f64; 12],
+    /// This step's action and the two before it, newest first.
+    actions: [[f64; 12]; 3],
     q_target: [f64; 12],
     qd_prev: [f64; 12],
     phase: PhaseTracker,
@@ -400,9 +399,7 @@ impl Agent {
             target_lagged: target_model.clone(),
             tau: vec![0.0; n],
             target_model,
-            action: [0.0; 12],
-            action_prev: [0.0; 12],
-            action_prev2: [0.0; 12],
+            actions: [[0.0; 12]; 3],
             q_target: stance,
             qd_prev: [0.0; 12],
             phase: PhaseTracker::new(),
@@ -436,9 +433,7 @@ impl Agent {
         self.lag.set_delay(lag)?;
         self.lag.reset(&self.target_model)?;
         self.tau.iter_mut().for_each(|t| *t = 0.0);
-        self.action = [0.0; 12];
-        self.action_prev = [0.0; 12];
-        self.action_prev2 = [0.0; 12];
+        self.actions = [[0.0; 12]; 3];
         self.q_target = self.stance;
         self.qd_prev = [0.0; 12];
         self.phase.reset();
@@ -448,9 +443,8 @@ impl Agent {
 
     /// Shifts the action history and sets this step's PD targets `q̃ + β u`.
     fn apply_action(&mut self, u: &[f64; 12]) {
-        self.action_prev2 = self.action_prev;
-        self.action_prev = self.action;
-        self.action = *u;
+        self.actions.rotate_right(1);
+        self.actions[0] = *u;
         for s in 0..12 {
             self.q_target[s] = self.stance[s] + self.gains.action_scale * u[s];
             self.target_model[self.map.idx_v[s] - self.v0] = self.q_target[s];
@@ -479,20 +473,33 @@ impl Agent {
 /// Per-robot kinematic quantities read after a step.
 #[derive(Debug, Clone, Copy, Default)]
 struct Reading {
+    /// Base position in the world, m.
     position: [f64; 3],
+    /// Base orientation, quaternion xyzw.
     quat: [f64; 4],
+    /// Base roll, pitch and yaw, rad.
     rpy: [f64; 3],
+    /// Yaw of the base's forward axis projected on the ground, rad.
     heading: f64,
+    /// Gravity's direction in the base frame (unit).
     gravity: [f64; 3],
+    /// Joint positions in the task's order (FL, FR, RL, RR × hip, thigh, calf), rad.
     q: [f64; 12],
+    /// Joint velocities, same order, rad/s.
     qd: [f64; 12],
+    /// Actuator torques, same order, N·m.
     tau: [f64; 12],
+    /// World horizontal velocity of the base, m/s.
     v_xy: [f64; 2],
     /// World vertical velocity of the base, m/s.
     v_z: f64,
+    /// World yaw rate of the base, rad/s.
     yaw_rate: f64,
+    /// Contact force magnitude on each foot, N.
     feet_force: [f64; 4],
+    /// Which feet bear more than the contact threshold.
     feet_contact: [bool; 4],
+    /// Summed contact force on the calves and on the thighs (contacts a fall makes), N.
     calf_force: f64,
     thigh_force: f64,
 }
@@ -893,7 +900,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
                 &a.obs_v,
                 &a.map,
                 &a.stance,
-                &a.action,
+                &a.actions[0],
                 &a.command,
                 &self.target,
                 &mut a.obs,
@@ -1114,9 +1121,9 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
                 tau: d.tau,
                 q_target: a.q_target,
                 q_default: a.stance,
-                action: a.action,
-                action_prev: a.action_prev,
-                action_prev2: a.action_prev2,
+                action: a.actions[0],
+                action_prev: a.actions[1],
+                action_prev2: a.actions[2],
                 feet_force: d.feet_force,
                 calf_force: d.calf_force,
                 thigh_force: d.thigh_force,
