@@ -123,6 +123,20 @@ impl std::error::Error for VecEnvError {
     }
 }
 
+/// `a.zip(b).zip(c)…`: rayon's pairwise zip over any number of indexed iterators.
+macro_rules! zip_fields {
+    ($first:expr $(, $rest:expr)*) => { $first $(.zip($rest))* };
+}
+
+/// The pattern of the nested pairs [`zip_fields!`] yields: `((a, b), c)…`.
+macro_rules! nested_pattern {
+    (@acc $acc:tt ;) => { $acc };
+    (@acc $acc:tt ; $next:ident $(, $rest:ident)*) => {
+        nested_pattern!(@acc ($acc, $next) ; $($rest),*)
+    };
+    ($first:ident $(, $rest:ident)*) => { nested_pattern!(@acc $first ; $($rest),*) };
+}
+
 /// Declares [`BatchOutput`] (a `Vec` per field, one entry per env) and `Slot` (one env's
 /// `&mut` to each entry, for the parallel loop) from one list of fields, each with its value
 /// in a fresh batch: the two structs, the batch's construction and `Slot::clear` then cannot
@@ -151,15 +165,11 @@ macro_rules! batch_output {
                 }
             }
 
-            /// One env's view, for the parallel loop.
-            fn slots(&mut self) -> Vec<Slot<'_>> {
-                let n = self.len();
-                $(let mut $field = self.$field.iter_mut();)*
-                (0..n)
-                    .map(|_| Slot {
-                        $($field: $field.next().expect("one entry per env"),)*
-                    })
-                    .collect()
+            /// Every env's view, for the parallel loop: the fields' iterators zipped, so that
+            /// a step allocates no list of views.
+            fn par_slots(&mut self) -> impl IndexedParallelIterator<Item = Slot<'_>> {
+                zip_fields!($(self.$field.par_iter_mut()),*)
+                    .map(|nested_pattern!($($field),*)| Slot { $($field,)* })
             }
         }
 
@@ -422,18 +432,17 @@ impl<B: PhysicsBackend + Send> VecEnv<B> {
         I: IndexedParallelIterator,
         F: Fn(&mut CojumpEnv<B>, &mut Slot<'_>, I::Item) -> Result<(), EnvError> + Sync + Send,
     {
-        let mut slots = self.output.slots();
+        let slots = self.output.par_slots();
         self.pool.install(|| {
             self.envs
                 .par_iter_mut()
-                .zip(slots.par_iter_mut())
+                .zip(slots)
                 .zip(self.errors.par_iter_mut())
                 .zip(per_env)
-                .for_each(|(((env, slot), err), item)| {
-                    *err = f(env, slot, item).err();
+                .for_each(|(((env, mut slot), err), item)| {
+                    *err = f(env, &mut slot, item).err();
                 });
         });
-        drop(slots);
         self.first_error()
     }
 
