@@ -16,6 +16,7 @@ use cojump_core::policy::MlpPolicy;
 use faer::Par;
 use rand_core::RngCore;
 use rand_pcg::Pcg64Mcg;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::env::MultiAgentVecEnv;
@@ -788,8 +789,20 @@ impl Trainer {
         }
 
         let na = self.agents.len();
-        let mut acc = vec![[0.0f64; 6]; na]; // policy, value, entropy, kl, grad norm, count
-                                             // Start from the identity so the shuffles depend on the RNG alone (resume-exact).
+        // Per agent: policy, value, entropy, kl, grad norm, count.
+        let mut acc = vec![[0.0f64; 6]; na];
+        // The agents' networks and buffers are disjoint, so with a thread per agent each
+        // agent's minibatch runs on its own thread with sequential matmuls: small GEMMs split
+        // across threads scale poorly, and the result then equals the one-thread update
+        // bit for bit (a run's numbers do not depend on its thread count).
+        let by_agent = na > 1 && cfg.threads >= na;
+        let agent_par = if by_agent {
+            par_for_threads(cfg.threads / na)
+        } else {
+            par
+        };
+        let state = mappo.then_some((&self.state[..], sd));
+        // Start from the identity so the shuffles depend on the RNG alone (resume-exact).
         for (k, p) in self.perm.iter_mut().enumerate() {
             *p = k as u32;
         }
@@ -806,20 +819,29 @@ impl Trainer {
                     (mb + 1) * total / cfg.minibatches,
                 );
                 let idx = &self.perm[s..e];
-                for (a, ag) in self.agents.iter_mut().enumerate() {
-                    let state = if mappo {
-                        Some((&self.state[..], sd))
-                    } else {
-                        None
-                    };
-                    let [policy_loss, value_loss, entropy, kl] =
-                        minibatch_grads(ag, cfg, idx, state, par)?;
-                    let st = [policy_loss, value_loss, entropy, kl, clipped_step(ag, cfg)?];
-                    kl_epoch[a] += st[3];
+                let step = |((ag, acc), kl): ((&mut Agent, &mut [f64; 6]), &mut f64)| {
+                    let [policy_loss, value_loss, entropy, k] =
+                        minibatch_grads(ag, cfg, idx, state, agent_par)?;
+                    let st = [policy_loss, value_loss, entropy, k, clipped_step(ag, cfg)?];
+                    *kl += st[3];
                     for q in 0..5 {
-                        acc[a][q] += st[q];
+                        acc[q] += st[q];
                     }
-                    acc[a][5] += 1.0;
+                    acc[5] += 1.0;
+                    Ok::<(), TrainError>(())
+                };
+                if by_agent {
+                    self.agents
+                        .par_iter_mut()
+                        .zip(acc.par_iter_mut())
+                        .zip(kl_epoch.par_iter_mut())
+                        .try_for_each(step)?;
+                } else {
+                    self.agents
+                        .iter_mut()
+                        .zip(acc.iter_mut())
+                        .zip(kl_epoch.iter_mut())
+                        .try_for_each(step)?;
                 }
             }
             for (a, ag) in self.agents.iter_mut().enumerate() {

@@ -1,4 +1,5 @@
-//! Checkpoints: bit-exact resume, and refusals of truncated, corrupt and mismatched files.
+//! Checkpoints: bit-exact resume, and refusals of truncated, corrupt and mismatched files; a
+//! run's numbers do not depend on its thread count.
 
 mod common;
 
@@ -93,6 +94,38 @@ fn resume_is_bit_exact() {
         assert_eq!(d.iteration(), 3);
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn two_threads_give_the_one_thread_run() {
+    // 64 envs × 32 steps in 2 minibatches: 1 024-row minibatches, where a weight-gradient GEMM
+    // split over two threads would round differently.
+    for mode in [Mode::Mappo, Mode::Ippo] {
+        let run = |threads: usize| {
+            let mut env = PointEnv::new(64, 2, 12, 4);
+            let cfg = PpoConfig {
+                rollout: 32,
+                minibatches: 2,
+                threads,
+                ..config(mode)
+            };
+            let mut t = Trainer::new(cfg, &env).unwrap();
+            let stats: Vec<String> = (0..3)
+                .map(|_| learned(&t.iterate(&mut env).unwrap()))
+                .collect();
+            (stats, params(&t))
+        };
+        let one = run(1);
+        let two = run(2);
+        assert_eq!(
+            one.0, two.0,
+            "{mode:?}: stats differ between 1 and 2 threads"
+        );
+        assert_eq!(
+            one.1, two.1,
+            "{mode:?}: parameters differ between 1 and 2 threads"
+        );
+    }
 }
 
 fn expect_err(r: Result<serde_json::Value, TrainError>) -> CheckpointError {
