@@ -167,6 +167,10 @@ enum Command {
         /// current (where the run's curricula are).
         #[arg(long, default_value = "final")]
         stage: String,
+        /// Episode length, s (default: the run's config; the paper's episodes are 10 s). The
+        /// power columns are averages over the episode.
+        #[arg(long)]
+        episode_length: Option<f64>,
         /// Env threads.
         #[arg(long, default_value_t = 2)]
         threads: usize,
@@ -384,6 +388,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             seeds,
             first_seed,
             stage,
+            episode_length,
             threads,
             backend,
             json,
@@ -398,6 +403,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
                 height,
                 yaw,
                 stage: stage.parse()?,
+                episode_length,
                 json,
                 replay,
             };

@@ -58,3 +58,43 @@ fn the_shipped_policy_co_jumps_on_the_full_task() {
     assert_eq!(p["settling_delay_min"].as_f64(), Some(1.0));
     assert_eq!(p["init_orientation"].as_f64(), Some(1.0));
 }
+
+#[test]
+fn eval_episode_length_replaces_the_configs() {
+    // Half a second is inside the 1.0–1.6 s settling delay, when no action applies: no episode
+    // can succeed, where the config's 4 s episodes succeed (the test above).
+    let doc = common::cojump_json(&[
+        "eval",
+        "--policy",
+        DIR,
+        "--episodes",
+        "8",
+        "--seeds",
+        "1",
+        "--height",
+        "0.8",
+        "--episode-length",
+        "0.5",
+        "--json",
+    ]);
+    assert_eq!(doc["episode_length"].as_f64(), Some(0.5));
+    let rate = doc["over_seeds"]["success_rate"]["mean"].as_f64().unwrap();
+    assert_eq!(rate, 0.0, "success within 0.5 s episodes");
+    for bad in ["0", "-4", "NaN", "inf"] {
+        let (code, _, err) = common::cojump(&[
+            "eval",
+            "--policy",
+            DIR,
+            "--episodes",
+            "1",
+            "--seeds",
+            "1",
+            &format!("--episode-length={bad}"),
+        ]);
+        assert_eq!(code, 2, "--episode-length {bad} accepted");
+        assert!(
+            err.contains("--episode-length") && err.lines().count() == 1,
+            "{err}"
+        );
+    }
+}

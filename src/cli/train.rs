@@ -692,6 +692,9 @@ pub struct EvalRun {
     pub yaw: Option<f64>,
     /// Which task parameters: the full task by default.
     pub stage: Stage,
+    /// Episode length, s, instead of the config's (the paper's episodes are 10 s): the
+    /// time-averaged power is taken over the episode, so it depends on it.
+    pub episode_length: Option<f64>,
     /// Print nothing (the caller prints JSON).
     pub json: bool,
     /// Write the first success and the first failure of each seed there as replay pages.
@@ -709,6 +712,7 @@ impl Default for EvalRun {
             height: None,
             yaw: None,
             stage: Stage::Final,
+            episode_length: None,
             json: false,
             replay: None,
         }
@@ -780,6 +784,21 @@ pub fn evaluate(
 ) -> Result<(Aggregate, Vec<Aggregate>), CliError> {
     let (backend, episodes, seeds, threads) =
         (run.backend.as_str(), run.episodes, run.seeds, run.threads);
+    let longer;
+    let cfg = match run.episode_length {
+        Some(t) if !(t.is_finite() && t > 0.0) => {
+            return Err(CliError(format!(
+                "--episode-length {t}: must be a positive number of seconds"
+            )));
+        }
+        Some(t) => {
+            let mut c = cfg.clone();
+            c.env.success.episode_length = t;
+            longer = c;
+            &longer
+        }
+        None => cfg,
+    };
     if episodes == 0 || seeds == 0 {
         return Err(CliError("--episodes and --seeds must be ≥ 1".into()));
     }
@@ -987,6 +1006,7 @@ pub fn eval_report(
         "episodes_per_seed": run.episodes,
         "seeds": run.seeds,
         "first_seed": run.first_seed,
+        "episode_length": run.episode_length.unwrap_or(cfg.env.success.episode_length),
         "task_params": serde_json::to_value(params).unwrap_or(Value::Null),
         "target_height_max": params.target_height_max,
         "over_seeds": serde_json::to_value(over).unwrap_or(Value::Null),
