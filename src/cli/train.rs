@@ -690,11 +690,11 @@ pub struct EvalRun {
     pub height: Option<f64>,
     /// Fixed platform direction, degrees from the launcher's heading.
     pub yaw: Option<f64>,
-    /// Which task parameters: the full task by default.
-    pub stage: Stage,
     /// Episode length, s, instead of the config's (the paper's episodes are 10 s): the
     /// time-averaged power is taken over the episode, so it depends on it.
     pub episode_length: Option<f64>,
+    /// Which task parameters: the full task by default.
+    pub stage: Stage,
     /// Print nothing (the caller prints JSON).
     pub json: bool,
     /// Write the first success and the first failure of each seed there as replay pages.
