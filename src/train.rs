@@ -756,4 +756,8 @@ impl<B: PhysicsBackend + Send> MultiAgentVecEnv for CojumpTraining<B> {
             .as_ref()
             .map(|x| x.as_slice())
     }
+
+    fn actions_ignored(&self) -> Option<&[bool]> {
+        Some(&self.venv.output().settling)
+    }
 }

@@ -207,6 +207,10 @@ batch_output! {
         terms: [RewardTerms; 2] = [RewardTerms::default(); 2],
         /// Robot J's (latched) success of the episode this step belonged to.
         success: bool = false,
+        /// Whether the env ignores the *next* step's actions (its episode — after an
+        /// auto-reset, the new one — is in its settling delay): a trainer may leave those
+        /// steps out of the policy loss.
+        settling: bool = false,
         /// The finished episode's metrics, `Some` exactly where the episode ended this step.
         metrics: Option<EpisodeMetrics> = None,
         /// The finished episode's last Robot L observation, `Some` where it ended this step.
@@ -242,10 +246,15 @@ impl BatchOutput {
 type Observations = ([f32; OBS_DIM], [f32; OBS_DIM], [f32; STATE_DIM]);
 
 impl Slot<'_> {
-    fn write_obs(&mut self, (obs_l, obs_j, state): Observations) {
+    fn write_obs<B: PhysicsBackend>(
+        &mut self,
+        env: &CojumpEnv<B>,
+        (obs_l, obs_j, state): Observations,
+    ) {
         *self.obs_l = obs_l;
         *self.obs_j = obs_j;
         *self.state = state;
+        *self.settling = env.settling();
     }
 
     fn write_reset<B: PhysicsBackend>(
@@ -255,7 +264,7 @@ impl Slot<'_> {
     ) -> Result<(), EnvError> {
         let obs = env.reset(params)?;
         self.clear();
-        self.write_obs(obs);
+        self.write_obs(env, obs);
         Ok(())
     }
 
@@ -284,7 +293,7 @@ impl Slot<'_> {
         } else {
             (out.obs_l, out.obs_j, out.state)
         };
-        self.write_obs(obs);
+        self.write_obs(env, obs);
         Ok(())
     }
 }

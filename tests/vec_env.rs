@@ -186,3 +186,38 @@ fn set_task_params_applies_to_later_resets() {
     env.reset_all(&p).unwrap();
     assert!((env.env(0).target().top_height() - 0.5).abs() < 1e-9);
 }
+
+#[test]
+fn settling_flags_exactly_the_steps_whose_actions_are_ignored() {
+    let settings = EnvSettings::default();
+    let params = TaskParams {
+        settling_delay_min: 0.1,
+        settling_delay_max: 0.1,
+        ..TaskParams::default()
+    };
+    let steps = (0.1 / settings.policy_dt()).round() as usize;
+    assert!(steps >= 2, "{steps} settling steps");
+    let n = 4;
+    let (mut driven, mut held) = (make(n, 1, 3, &settings), make(n, 1, 3, &settings));
+    driven.reset_all(&params).unwrap();
+    held.reset_all(&params).unwrap();
+    let zeros = vec![[0.0_f32; 12]; n];
+    for t in 0..steps + 2 {
+        assert_eq!(
+            driven.output().settling,
+            vec![t < steps; n],
+            "before step {t}"
+        );
+        let (al, aj) = actions(n, t);
+        driven.step(&al, &aj).unwrap();
+        held.step(&zeros, &zeros).unwrap();
+        assert!(!(0..n).any(|i| driven.output().done(i)), "an episode ended");
+        let same = bits(driven.output()) == bits(held.output());
+        assert_eq!(
+            same,
+            t < steps,
+            "step {t}: did the actions count? {}",
+            !same
+        );
+    }
+}

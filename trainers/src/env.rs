@@ -61,4 +61,13 @@ pub trait MultiAgentVecEnv {
     /// The finished episode's last centralized state in env `env`, where it ended in the last
     /// step.
     fn final_state(&self, env: usize) -> Option<&[f32]>;
+
+    /// Per env (`num_envs`), whether the next [`Self::step`] ignores the actions it is given
+    /// (e.g. a settling delay that holds the robots still): the reward and the next state then
+    /// do not depend on the action, so its policy gradient is pure noise, and with
+    /// `PpoConfig::mask_ignored_actions` the trainer leaves such samples out of the policy
+    /// loss. `None` (the default): every action counts.
+    fn actions_ignored(&self) -> Option<&[bool]> {
+        None
+    }
 }

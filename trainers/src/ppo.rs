@@ -124,6 +124,13 @@ pub struct PpoConfig {
     /// large returns — the first successes — representable instead of clipped to 5 σ.
     #[serde(default = "default_value_scaler_clip")]
     pub value_scaler_clip: f32,
+    /// Leave the samples whose actions the env ignored
+    /// ([`MultiAgentVecEnv::actions_ignored`](crate::MultiAgentVecEnv::actions_ignored), e.g.
+    /// the settling delay) out of the policy loss, the KL and the advantage normalisation
+    /// (the value loss keeps them). Their reward and next state do not depend on the action,
+    /// so they add only variance to the policy gradient. Off: skrl's behaviour.
+    #[serde(default)]
+    pub mask_ignored_actions: bool,
     /// Adam constants.
     pub adam: AdamConfig,
     /// Seed of network initialisation, action noise and minibatch shuffles.
@@ -166,6 +173,7 @@ impl Default for PpoConfig {
             normalize_values: true,
             scaler_clip: 5.0,
             value_scaler_clip: default_value_scaler_clip(),
+            mask_ignored_actions: false,
             adam: AdamConfig::default(),
             seed: 0,
             threads: 1,

@@ -231,6 +231,9 @@ pub struct Trainer {
     pub(crate) ep_len: Vec<u64>,
     state_raw: Vec<f32>,
     state: Vec<f32>,
+    /// Per rollout sample (`t · num_envs + i`): whether its action counts in the policy loss
+    /// (false where the env ignored it and `mask_ignored_actions` is on).
+    live: Vec<bool>,
     perm: Vec<u32>,
     par: Par,
 }
@@ -373,6 +376,7 @@ impl Trainer {
             state_scaler: RunningScaler::new(sd, config.scaler_clip, config.normalize_inputs),
             state_raw: vec![0.0; total * sd],
             state: vec![0.0; total * sd],
+            live: vec![true; total],
             perm: (0..total as u32).collect(),
             ep_len: vec![0; n],
             rng,
@@ -600,6 +604,16 @@ impl Trainer {
             let t1 = Instant::now();
             time_inf += (t1 - t0).as_secs_f64();
 
+            let live = &mut self.live[t * n..(t + 1) * n];
+            match env.actions_ignored() {
+                Some(ig) if self.config.mask_ignored_actions => {
+                    if ig.len() != n {
+                        return Err(shape("env actions_ignored", n, ig.len()));
+                    }
+                    live.iter_mut().zip(ig).for_each(|(l, &i)| *l = !i);
+                }
+                _ => live.fill(true),
+            }
             {
                 let mut refs: [&[f32]; MAX_AGENTS] = [&[]; MAX_AGENTS];
                 for (a, ag) in self.agents.iter().enumerate() {
@@ -776,9 +790,19 @@ impl Trainer {
                 b.ret32[k] = ag.value_scaler.normalize_scalar(b.ret[k]) as f32;
                 b.val32[k] = ag.value_scaler.normalize_scalar(b.val[k]) as f32;
             }
-            let mean = b.adv.iter().sum::<f64>() / total as f64;
-            let var = if total > 1 {
-                b.adv.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (total - 1) as f64
+            // Over the samples whose actions count (all of them unless masked; none left:
+            // all, the policy loss being empty then anyway).
+            let live = &self.live;
+            let n_live = live.iter().filter(|&&l| l).count();
+            let counted = |k: &usize| n_live == 0 || live[*k];
+            let n_adv = if n_live == 0 { total } else { n_live };
+            let mean = (0..total).filter(counted).map(|k| b.adv[k]).sum::<f64>() / n_adv as f64;
+            let var = if n_adv > 1 {
+                (0..total)
+                    .filter(counted)
+                    .map(|k| (b.adv[k] - mean) * (b.adv[k] - mean))
+                    .sum::<f64>()
+                    / (n_adv - 1) as f64
             } else {
                 0.0
             };
@@ -821,7 +845,7 @@ impl Trainer {
                 let idx = &self.perm[s..e];
                 let step = |((ag, acc), kl): ((&mut Agent, &mut [f64; 6]), &mut f64)| {
                     let [policy_loss, value_loss, entropy, k] =
-                        minibatch_grads(ag, cfg, idx, state, agent_par)?;
+                        minibatch_grads(ag, cfg, idx, &self.live, state, agent_par)?;
                     let st = [policy_loss, value_loss, entropy, k, clipped_step(ag, cfg)?];
                     *kl += st[3];
                     for q in 0..5 {
@@ -893,10 +917,14 @@ fn minibatch_grads(
     ag: &mut Agent,
     cfg: &PpoConfig,
     idx: &[u32],
+    live: &[bool],
     state: Option<(&[f32], usize)>,
     par: Par,
 ) -> Result<[f64; 4]> {
     let m = idx.len();
+    // The policy terms average over the samples whose actions count.
+    let m_live = idx.iter().filter(|&&k| live[k as usize]).count();
+    let inv_live = if m_live > 0 { 1.0 / m_live as f64 } else { 0.0 };
     let od = ag.actor.input_dim();
     let ad = ag.actor.output_dim();
     let b = &mut ag.buf;
@@ -925,6 +953,10 @@ fn minibatch_grads(
     b.dls.fill(0.0);
     for (j, &k) in idx.iter().enumerate() {
         let k = k as usize;
+        if !live[k] {
+            b.dmean[j * ad..(j + 1) * ad].fill(0.0);
+            continue;
+        }
         let a = &b.act[k * ad..(k + 1) * ad];
         let mu = &mean[j * ad..(j + 1) * ad];
         let logp = gaussian_log_prob(a, mu, ls);
@@ -934,8 +966,12 @@ fn minibatch_grads(
         let adv = f64::from(b.adv32[k]);
         let s1 = adv * ratio;
         let s2 = adv * ratio.clamp(lo, hi);
-        policy_loss -= s1.min(s2) * inv_m;
-        let g = if s1 <= s2 { -adv * ratio * inv_m } else { 0.0 };
+        policy_loss -= s1.min(s2) * inv_live;
+        let g = if s1 <= s2 {
+            -adv * ratio * inv_live
+        } else {
+            0.0
+        };
         let dm = &mut b.dmean[j * ad..(j + 1) * ad];
         for d in 0..ad {
             let inv_sigma = (-f64::from(ls[d])).exp();
@@ -949,7 +985,12 @@ fn minibatch_grads(
         .map(|&l| 0.5 + HALF_LN_2PI + f64::from(l))
         .sum::<f64>()
         / ad as f64;
-    let ent_coef = f64::from(cfg.entropy_coef);
+    // The entropy bonus is a mean over the counted samples too (none: no bonus).
+    let ent_coef = if m_live > 0 {
+        f64::from(cfg.entropy_coef)
+    } else {
+        0.0
+    };
     for d in 0..ad {
         let g = b.dls[d] - ent_coef / ad as f64;
         let p = ag.log_std[d];
@@ -1006,7 +1047,7 @@ fn minibatch_grads(
         });
     }
     ag.critic.backward(&mut b.critic_mb_ws, &b.dval[..m], par)?;
-    Ok([policy_loss, value_loss, entropy, kl * inv_m])
+    Ok([policy_loss, value_loss, entropy, kl * inv_live])
 }
 
 /// One gradient step of one agent on the gradients [`minibatch_grads`] left (global grad-norm
@@ -1133,8 +1174,10 @@ mod tests {
                         ag.buf.ret32[k] = v[k] + 2.0 * u(&mut rng);
                     }
                     let _ = od;
+                    // Every third sample's action ignored: the masked loss's gradients.
+                    let live: Vec<bool> = (0..total).map(|k| k % 3 != 0).collect();
                     let loss = |ag: &mut Agent| {
-                        let l = minibatch_grads(ag, &cfg, &idx, state, Par::Seq).unwrap();
+                        let l = minibatch_grads(ag, &cfg, &idx, &live, state, Par::Seq).unwrap();
                         l[0] + l[1] - f64::from(cfg.entropy_coef) * l[2]
                     };
                     loss(ag);

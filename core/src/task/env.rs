@@ -691,6 +691,12 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         self.settle_steps
     }
 
+    /// Whether the next [`Self::step`] ignores its actions: the episode is still in its
+    /// settling delay (both robots hold their default pose whatever the policy outputs).
+    pub fn settling(&self) -> bool {
+        self.step_count < self.settle_steps
+    }
+
     /// Policy steps taken in the current episode.
     pub fn step_count(&self) -> u64 {
         self.step_count
@@ -937,7 +943,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         if !self.running {
             return Err(EnvError::NotRunning);
         }
-        let settling = self.step_count < self.settle_steps;
+        let settling = self.settling();
         let clip = self.settings.action_clip;
         for (r, u) in [(LAUNCHER, action_l), (JUMPER, action_j)] {
             let applied: [f64; 12] = core::array::from_fn(|s| {

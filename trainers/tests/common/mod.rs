@@ -43,6 +43,10 @@ pub struct PointEnv {
     trunc: Vec<bool>,
     final_obs: Vec<Vec<f32>>,
     final_state: Vec<f32>,
+    /// Per env, whether it ignores the actions (the points stay put) and says so through
+    /// `actions_ignored`; `None`: every action moves its point.
+    #[serde(default)]
+    pub ignored: Option<Vec<bool>>,
 }
 
 pub const SPEED: f32 = 0.15;
@@ -64,6 +68,7 @@ impl PointEnv {
             trunc: vec![false; n],
             final_obs: vec![vec![0.0; n * 3]; agents],
             final_state: vec![0.0; n * (2 * agents + 1)],
+            ignored: None,
         };
         for i in 0..n {
             e.reset_env(i);
@@ -139,7 +144,11 @@ impl MultiAgentVecEnv for PointEnv {
     }
     fn step(&mut self, actions: &[&[f32]]) -> Result<(), Never> {
         for i in 0..self.n {
+            let still = self.ignored.as_ref().is_some_and(|ig| ig[i]);
             for a in 0..self.agents {
+                if still {
+                    break;
+                }
                 let p = &mut self.pos[i * self.agents + a];
                 for d in 0..2 {
                     p[d] = (p[d] + SPEED * actions[a][i * 2 + d].clamp(-1.0, 1.0)).clamp(-1.5, 1.5);
@@ -191,6 +200,9 @@ impl MultiAgentVecEnv for PointEnv {
     fn final_state(&self, env: usize) -> Option<&[f32]> {
         let sd = 2 * self.agents + 1;
         (self.trunc[env] || self.term[env]).then(|| &self.final_state[env * sd..(env + 1) * sd])
+    }
+    fn actions_ignored(&self) -> Option<&[bool]> {
+        self.ignored.as_deref()
     }
 }
 
