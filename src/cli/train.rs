@@ -786,14 +786,15 @@ pub fn evaluate(
         (run.backend.as_str(), run.episodes, run.seeds, run.threads);
     let longer;
     let cfg = match run.episode_length {
-        Some(t) if !(t.is_finite() && t > 0.0) => {
-            return Err(CliError(format!(
-                "--episode-length {t}: must be a positive number of seconds"
-            )));
-        }
         Some(t) => {
             let mut c = cfg.clone();
             c.env.success.episode_length = t;
+            // The config's own check of the key.
+            c.env.success.validate().map_err(|_| {
+                CliError(format!(
+                    "--episode-length {t}: must be a positive number of seconds"
+                ))
+            })?;
             longer = c;
             &longer
         }

@@ -98,7 +98,10 @@ impl SuccessSettings {
             ("flip_orientation", self.flip_orientation > 0.0),
             ("base_force_limit", self.base_force_limit > 0.0),
             ("fallen_height", self.fallen_height.is_finite()),
-            ("episode_length", self.episode_length > 0.0),
+            (
+                "episode_length",
+                self.episode_length > 0.0 && self.episode_length.is_finite(),
+            ),
             (
                 "judge_window",
                 self.judge_window >= 0.0 && self.judge_window.is_finite(),
