@@ -320,6 +320,9 @@ enum Command {
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
+        /// Time only the scenes whose name contains this text (e.g. `stack`, `random`).
+        #[arg(long)]
+        scene: Option<String>,
         /// Time the whole MAPPO training loop (writes no file).
         #[arg(long)]
         train: bool,
@@ -533,6 +536,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             substeps,
             repetitions,
             json,
+            scene,
             train,
             config,
             network,
@@ -550,12 +554,24 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
                         "--network and --envs apply to bench --train only".into(),
                     ));
                 }
-                let doc = cli::bench::run(&backend, &solver, substeps, repetitions, json)?;
+                let doc = cli::bench::run(
+                    &backend,
+                    &solver,
+                    scene.as_deref(),
+                    substeps,
+                    repetitions,
+                    json,
+                )?;
                 return Ok(json.then_some(doc));
             }
             if solver != "fast" {
                 return Err(CliError(
                     "--solver: bench --train runs the backend's default solver".into(),
+                ));
+            }
+            if scene.is_some() {
+                return Err(CliError(
+                    "--scene applies to the scene benchmark, not bench --train".into(),
                 ));
             }
             let args = cli::bench::training::TrainBenchArgs {

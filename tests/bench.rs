@@ -71,6 +71,12 @@ fn one_backend_keeps_its_keys_and_has_the_random_action_scene() {
         assert!(num(&s["us_per_substep_min"]) <= us && us <= num(&s["us_per_substep_max"]));
         assert_eq!(s["us_per_substep_repetitions"].as_array().unwrap().len(), 2);
         assert!(num(&s["contacts_mean"]) > 0.0, "{s}");
+        let iters = num(&s["solver_iterations_mean"]);
+        // Flailing legs make and break contacts: the solver cannot always stop at its warm start.
+        if s["scene"] == "co-jump random actions" {
+            assert!(iters > 0.0, "{s}");
+        }
+        assert!(iters.is_finite() && iters >= 0.0, "{s}");
         assert!(s["contacts_max"].as_u64().unwrap() >= 4, "{s}");
         assert!(s["falls"].as_u64().is_some());
         assert_eq!(num(&s["ratio_to_first"]), 1.0);
@@ -84,6 +90,27 @@ fn random_actions_fall_and_reset() {
     let r = &doc["scenes"][3];
     assert_eq!(r["scene"], "co-jump random actions");
     assert!(r["falls"].as_u64().unwrap() >= 1, "{r}");
+}
+
+#[test]
+fn scene_filter_times_only_the_matching_scenes() {
+    let doc = json(&[
+        "bench",
+        "--json",
+        "--substeps",
+        "8",
+        "--reps",
+        "1",
+        "--scene",
+        "stack",
+    ]);
+    let names: Vec<&str> = doc["scenes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["scene"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["co-jump stack at rest"]);
 }
 
 /// The backends to interleave: native twice (always built) and the others where built.
@@ -270,6 +297,8 @@ fn bad_flags_are_one_line_errors() {
         (&["bench", "--envs", "4"][..], "--train only"),
         (&["bench", "--backend", "native,"][..], "empty name"),
         (&["bench", "--reps", "0"][..], "--repetitions"),
+        (&["bench", "--scene", "nowhere"][..], "matches none"),
+        (&["bench", "--train", "--scene", "stack"][..], "--scene"),
     ] {
         let (code, out, err, dir) = cojump(args);
         let _ = std::fs::remove_dir_all(dir);

@@ -1,4 +1,4 @@
-//! `cojump bench [--backend NAME[,NAME…]] [--solver fast|clarabel] [--reps N] [--json]`:
+//! `cojump bench [--backend NAME[,NAME…]] [--solver fast|clarabel] [--scene TEXT] [--reps N] [--json]`:
 //! the standard scenes — Go1 standing alone, the Co-jump stack at rest (Go1 on Aliengo's
 //! board), the jumper dropped 0.2 m onto the board (reset every second), and the Co-jump
 //! stack **under random actions** (the training load, see [`RandomDrive`]) — with µs per 5 ms
@@ -166,6 +166,8 @@ pub struct SceneTiming {
     pub contacts_mean: f64,
     /// Most contact points in a substep.
     pub contacts_max: usize,
+    /// Mean contact-solver iterations per substep (as the backend counts them).
+    pub solver_iterations_mean: f64,
     /// Resets on a fall (random-action scene; 0 elsewhere).
     pub falls: usize,
 }
@@ -215,6 +217,7 @@ pub struct SceneRunner<'a> {
     rng: EpisodeRng,
     since_reset: usize,
     total_contacts: usize,
+    total_iterations: usize,
     count: usize,
     max_contacts: usize,
     falls: usize,
@@ -248,6 +251,7 @@ impl<'a> SceneRunner<'a> {
             rng: EpisodeRng::new(seed, 0, 0),
             since_reset: 0,
             total_contacts: 0,
+            total_iterations: 0,
             count: 0,
             max_contacts: 0,
             falls: 0,
@@ -322,6 +326,7 @@ impl<'a> SceneRunner<'a> {
             self.since_reset += 1;
             if record {
                 self.total_contacts += st.contacts;
+                self.total_iterations += st.solver_iterations;
                 self.count += 1;
                 self.max_contacts = self.max_contacts.max(st.contacts);
             }
@@ -341,6 +346,7 @@ impl<'a> SceneRunner<'a> {
             repetitions: self.samples.clone(),
             contacts_mean: self.total_contacts as f64 / self.count.max(1) as f64,
             contacts_max: self.max_contacts,
+            solver_iterations_mean: self.total_iterations as f64 / self.count.max(1) as f64,
             falls: self.falls,
         }
     }
@@ -576,13 +582,14 @@ pub fn built_backends() -> String {
 /// (see the [module docs](self)). The document of one backend is
 /// `{backend, solver, dt, substeps, repetitions, scenes: [{scene, us_per_substep,
 /// us_per_substep_repetitions, us_per_substep_min, us_per_substep_max, contacts_mean,
-/// contacts_max, falls, ratio_to_first, ratio_to_first_min, ratio_to_first_max,
+/// contacts_max, solver_iterations_mean, falls, ratio_to_first, ratio_to_first_min, ratio_to_first_max,
 /// ratio_to_first_repetitions}]}`; with several backends it is `{"runs": [one such document
 /// per backend], "backends", "order": [per repetition, the backend indices in timing order],
 /// "order_names", "ratios": [per scene {scene, first, ratio_to_first: [per backend as listed, the median]}]}`.
 pub fn run(
     backend: &str,
     solver: &str,
+    scene: Option<&str>,
     substeps: usize,
     reps: usize,
     json_out: bool,
@@ -592,7 +599,17 @@ pub fn run(
     for n in &names {
         let _ = backend_factory(n, solver)?;
     }
-    let scenes = standard_scenes()?;
+    let mut scenes = standard_scenes()?;
+    if let Some(filter) = scene {
+        scenes.retain(|s| s.name.contains(filter));
+        if scenes.is_empty() {
+            let names: Vec<&str> = standard_scenes()?.iter().map(|s| s.name).collect();
+            return Err(CliError(format!(
+                "--scene {filter:?} matches none of the scenes: {}",
+                names.join(", ")
+            )));
+        }
+    }
     let res = run_interleaved(&names, solver, &scenes, substeps, reps)?;
     if !json_out {
         print_table(&res, solver, substeps, reps);
@@ -618,6 +635,7 @@ pub fn run(
                         "us_per_substep_max": r.max(),
                         "contacts_mean": r.contacts_mean,
                         "contacts_max": r.contacts_max,
+                        "solver_iterations_mean": r.solver_iterations_mean,
                         "falls": r.falls,
                         "ratio_to_first": median(ratio),
                         "ratio_to_first_min": lo,
@@ -671,8 +689,16 @@ fn print_table(res: &Interleaved, solver: &str, substeps: usize, reps: usize) {
         }
     );
     println!(
-        "{:<24} {:<8} {:>9} {:>5} {:>11} {:>17} {:>7} {:>14}",
-        "scene", "backend", "contacts", "max", "µs/substep", "(min–max)", "ratio", "(min–max)"
+        "{:<24} {:<8} {:>9} {:>5} {:>6} {:>11} {:>17} {:>7} {:>14}",
+        "scene",
+        "backend",
+        "contacts",
+        "max",
+        "iters",
+        "µs/substep",
+        "(min–max)",
+        "ratio",
+        "(min–max)"
     );
     for si in 0..res.timings[0].len() {
         for (b, name) in res.backends.iter().enumerate() {
@@ -680,11 +706,12 @@ fn print_table(res: &Interleaved, solver: &str, substeps: usize, reps: usize) {
             let ratio = &res.ratios[b][si];
             let (lo, hi) = range(ratio);
             println!(
-                "{:<24} {:<8} {:>9.1} {:>5} {:>11.1} {:>17} {:>7.2} {:>14}",
+                "{:<24} {:<8} {:>9.1} {:>5} {:>6.1} {:>11.1} {:>17} {:>7.2} {:>14}",
                 if b == 0 { r.scene } else { "" },
                 name,
                 r.contacts_mean,
                 r.contacts_max,
+                r.solver_iterations_mean,
                 r.us_per_substep,
                 format!("({:.1}–{:.1})", r.min(), r.max()),
                 median(ratio),

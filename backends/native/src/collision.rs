@@ -130,7 +130,8 @@ fn geom_speed(robot: &Robot, g: &GeomInfo, x: &Se3) -> f64 {
 }
 
 /// Appends this substep's contacts to `out` (cleared first). Needs the robots' kinematics
-/// and velocities.
+/// and velocities. `placed` is scratch: each robot geometry's world placement and speed bound,
+/// computed once and used against every static shape and every pair.
 ///
 /// A pair becomes a (speculative) contact within `margin` plus the distance its two shapes
 /// can close in `2 dt` at their current speeds: enough that nothing tunnels or bounces, few
@@ -141,9 +142,19 @@ pub(crate) fn detect(
     pairs: &[PairFilter],
     margin: f64,
     dt: f64,
+    placed: &mut Vec<(Se3, f64)>,
     out: &mut Vec<Contact>,
 ) {
     out.clear();
+    placed.clear();
+    for robot in robots {
+        for g in &robot.geoms {
+            let x = world_placement(robot, g);
+            placed.push((x, geom_speed(robot, g, &x)));
+        }
+    }
+    // First entry of each robot's geometries in `placed`.
+    let first = |r: usize| robots[..r].iter().map(|x| x.geoms.len()).sum::<usize>();
     let mut points = [ContactPoint::default(); MAX_MANIFOLD];
     let push = |out: &mut Vec<Contact>, robot, geom, other, n: usize, points: &[ContactPoint]| {
         for (index, p) in points[..n].iter().enumerate() {
@@ -156,10 +167,12 @@ pub(crate) fn detect(
             });
         }
     };
+    let mut at = 0;
     for (ri, robot) in robots.iter().enumerate() {
         for (gi, g) in robot.geoms.iter().enumerate() {
-            let xa = world_placement(robot, g);
-            let m = margin + 2.0 * dt * geom_speed(robot, g, &xa);
+            let (xa, speed) = placed[at];
+            at += 1;
+            let m = margin + 2.0 * dt * speed;
             for (si, s) in statics.iter().enumerate() {
                 if !may_touch(&g.collider, &xa, &s.collider, &s.placement, m) {
                     continue;
@@ -171,13 +184,13 @@ pub(crate) fn detect(
     }
     for p in pairs {
         let (ra, rb) = (&robots[p.a], &robots[p.b]);
+        let (fa, fb) = (first(p.a), first(p.b));
         for (gi, g) in ra.geoms.iter().enumerate() {
-            let xa = world_placement(ra, g);
-            let speed_a = geom_speed(ra, g, &xa);
+            let (xa, speed_a) = placed[fa + gi];
             for &gj in &p.b_geoms {
                 let h = &rb.geoms[gj];
-                let xb = world_placement(rb, h);
-                let m = margin + 2.0 * dt * (speed_a + geom_speed(rb, h, &xb));
+                let (xb, speed_b) = placed[fb + gj];
+                let m = margin + 2.0 * dt * (speed_a + speed_b);
                 if !may_touch(&g.collider, &xa, &h.collider, &xb, m) {
                     continue;
                 }

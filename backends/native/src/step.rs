@@ -56,6 +56,10 @@ impl Layout {
 /// Buffers reused across steps; they grow to the largest problem seen and then stay.
 pub(crate) struct Workspace {
     contacts: Vec<Contact>,
+    /// World placement and speed bound of every robot geometry (collision scratch).
+    placed: Vec<(cojump_core::spatial::Se3, f64)>,
+    /// The tangent pair of each contact of `contacts`.
+    tangents: Vec<(Vec3, Vec3)>,
     blocks: Vec<Block>,
     /// Rows of each block of `blocks`.
     layout: Vec<Layout>,
@@ -88,6 +92,8 @@ impl Workspace {
         let cap = 48;
         Workspace {
             contacts: Vec::with_capacity(64),
+            placed: Vec::with_capacity(64),
+            tangents: Vec::with_capacity(64),
             blocks: Vec::with_capacity(64),
             layout: Vec::with_capacity(64),
             rows: Vec::with_capacity(64),
@@ -180,6 +186,38 @@ fn tail_dots<const NI: usize, const NJ: usize>(
     }
 }
 
+/// Turns the `N` rows `x[k len..][..len]` of `J` along `chain` (`len = chain.len()`) into rows
+/// of `W = D^{-1/2} L⁻ᵀ Jᵀ`, with `h` the robot's factor (column-major, `nv` × `nv`) and
+/// `d_sqrt` its `√D`: the rows of a block share each factor entry, so it is read once for all.
+fn half_solve<const N: usize>(
+    x: &mut [f64],
+    chain: &[usize],
+    h: &[f64],
+    nv: usize,
+    d_sqrt: &[f64],
+) {
+    let len = chain.len();
+    for t in 0..len {
+        let xt: [f64; N] = core::array::from_fn(|k| x[k * len + t]);
+        if xt.iter().all(|&v| v == 0.0) {
+            continue;
+        }
+        let dk = chain[t];
+        for u in t + 1..len {
+            let f = h[dk + chain[u] * nv];
+            for (k, xk) in xt.iter().enumerate() {
+                x[k * len + u] -= f * xk;
+            }
+        }
+    }
+    for (t, d) in chain.iter().enumerate() {
+        let d = d_sqrt[*d];
+        for k in 0..N {
+            x[k * len + t] /= d;
+        }
+    }
+}
+
 /// The last dof of joint `joint` (the leaf of its support chain), `None` for the universe.
 fn leaf_dof(model: &Model, joint: usize) -> Option<usize> {
     let j = &model.joints[joint];
@@ -254,6 +292,7 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         &w.pairs,
         settings.margin,
         dt,
+        &mut ws.placed,
         &mut ws.contacts,
     );
     ws.blocks.clear();
@@ -276,6 +315,7 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         }
     }
     ws.layout.clear();
+    ws.tangents.clear();
     ws.chain.clear();
     ws.jv.clear();
     ws.b.clear();
@@ -289,6 +329,7 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
                 let c = ws.contacts[ci];
                 let n = c.point.normal;
                 let (t1, t2) = tangents(&n);
+                ws.tangents.push((t1, t2));
                 let dirs = [n, t1, t2];
                 let mut l = Layout {
                     row,
@@ -374,21 +415,12 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
             let nv = r.model.nv;
             let h = r.data.mass_factor.as_slice();
             let chain = &ws.chain[sd.at..sd.at + sd.len];
-            for k in 0..l.nrows {
-                let x = &mut ws.wv[sd.val + k * sd.len..][..sd.len];
-                for t in 0..sd.len {
-                    let xt = x[t];
-                    if xt == 0.0 {
-                        continue;
-                    }
-                    let dk = chain[t];
-                    for u in t + 1..sd.len {
-                        x[u] -= h[dk + chain[u] * nv] * xt;
-                    }
-                }
-                for t in 0..sd.len {
-                    x[t] /= ws.d_sqrt[r.offset + chain[t]];
-                }
+            let x = &mut ws.wv[sd.val..sd.val + l.nrows * sd.len];
+            let d_sqrt = &ws.d_sqrt[r.offset..r.offset + nv];
+            if l.nrows == 3 {
+                half_solve::<3>(x, chain, h, nv, d_sqrt);
+            } else {
+                half_solve::<1>(x, chain, h, nv, d_sqrt);
             }
         }
     }
@@ -419,12 +451,11 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
                         &ws.chain[si.at..si.at + si.len],
                         &ws.chain[sj.at..sj.at + sj.len],
                     );
-                    let common = ci
-                        .iter()
-                        .rev()
-                        .zip(cj.iter().rev())
-                        .take_while(|(a, b)| a == b)
-                        .count();
+                    let (ni, nj) = (ci.len(), cj.len());
+                    let mut common = 0;
+                    while common < ni.min(nj) && ci[ni - 1 - common] == cj[nj - 1 - common] {
+                        common += 1;
+                    }
                     meet[n_meet] = (*si, *sj, common);
                     n_meet += 1;
                 }
@@ -460,7 +491,9 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
         match *b {
             Block::Contact(ci) => {
                 let key = ws.contacts[ci].key();
-                if let Some((_, l)) = ws.warm.iter().find(|(k, _)| *k == key) {
+                // Contacts mostly come back in the same order: try the same slot first.
+                let same = ws.warm.get(ci).filter(|(k, _)| *k == key);
+                if let Some((_, l)) = same.or_else(|| ws.warm.iter().find(|(k, _)| *k == key)) {
                     ws.lambda[row..row + 3].copy_from_slice(l);
                 }
                 row += 3;
@@ -545,7 +578,7 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
                 let l = [ws.lambda[row], ws.lambda[row + 1], ws.lambda[row + 2]];
                 ws.warm_next.push((c.key(), l));
                 let n = c.point.normal;
-                let (t1, t2) = tangents(&n);
+                let (t1, t2) = ws.tangents[ci];
                 let f: Vec3 = (n * l[0] + t1 * l[1] + t2 * l[2]) / dt;
                 let ra = &mut w.robots[c.robot];
                 let g = &ra.geoms[c.geom];

@@ -765,10 +765,12 @@ impl PgsSolver {
 
 /// In-place Cholesky `H = L Lᵀ` of the lower triangle of the n × n column-major `h`
 /// (right-looking: the trailing columns are updated by contiguous axpys, ~2× faster than the
-/// dot-product form at n = 48), then solves `h z = rhs` into `rhs`. `false` if `h` is not
-/// positive definite.
+/// dot-product form at n = 48; two columns at a time, so each trailing column is read and
+/// written once per pair — the same operations in the same order as one at a time), then
+/// solves `h z = rhs` into `rhs`. `false` if `h` is not positive definite.
 fn cholesky_solve(h: &mut [f64], rhs: &mut [f64], n: usize) -> bool {
-    for j in 0..n {
+    // Takes the square root of column j's pivot and scales the column below it.
+    let finish = |h: &mut [f64], j: usize| -> bool {
         let d = h[j + j * n];
         if d.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
             return false;
@@ -779,17 +781,54 @@ fn cholesky_solve(h: &mut [f64], rhs: &mut [f64], n: usize) -> bool {
         for v in &mut h[j * n + j + 1..(j + 1) * n] {
             *v *= inv;
         }
+        true
+    };
+    let mut j = 0;
+    while j < n {
+        if !finish(h, j) {
+            return false;
+        }
+        if j + 1 == n {
+            break;
+        }
+        // Column j + 1 by column j, then it is final too.
         let (done, rest) = h.split_at_mut((j + 1) * n);
-        let lj = &done[j * n..];
-        for k in j + 1..n {
-            let f = lj[k];
-            if f != 0.0 {
-                let col = &mut rest[(k - j - 1) * n + k..(k - j) * n];
-                for (c, l) in col.iter_mut().zip(&lj[k..n]) {
-                    *c -= f * l;
-                }
+        let f = done[j * n + j + 1];
+        if f != 0.0 {
+            let col = &mut rest[j + 1..n];
+            for (c, l) in col.iter_mut().zip(&done[j * n + j + 1..(j + 1) * n]) {
+                *c -= f * l;
             }
         }
+        if !finish(h, j + 1) {
+            return false;
+        }
+        // Every later column by columns j and j + 1 in one pass.
+        let (done, rest) = h.split_at_mut((j + 2) * n);
+        let (la, lb) = (&done[j * n..(j + 1) * n], &done[(j + 1) * n..(j + 2) * n]);
+        for k in j + 2..n {
+            let (fa, fb) = (la[k], lb[k]);
+            let col = &mut rest[(k - j - 2) * n + k..(k - j - 1) * n];
+            match (fa != 0.0, fb != 0.0) {
+                (true, true) => {
+                    for ((c, a), b) in col.iter_mut().zip(&la[k..n]).zip(&lb[k..n]) {
+                        *c = (*c - fa * a) - fb * b;
+                    }
+                }
+                (true, false) => {
+                    for (c, a) in col.iter_mut().zip(&la[k..n]) {
+                        *c -= fa * a;
+                    }
+                }
+                (false, true) => {
+                    for (c, b) in col.iter_mut().zip(&lb[k..n]) {
+                        *c -= fb * b;
+                    }
+                }
+                (false, false) => {}
+            }
+        }
+        j += 2;
     }
     // L w = rhs, then Lᵀ z = w.
     for j in 0..n {
@@ -1124,5 +1163,64 @@ pub fn cone_block(g: &[f64; 9], gi: &[f64; 9], lin: [f64; 3], mu: f64, prev: [f6
         rays.point(best.0)
     } else {
         [0.0; 3]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cholesky_solve;
+    use nalgebra::{DMatrix, DVector};
+
+    /// A reproducible SPD matrix `B Bᵀ + n I` with some exact zeros (the skipped updates).
+    fn spd(n: usize, seed: u64) -> DMatrix<f64> {
+        let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let x = (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+            if x.abs() < 0.1 {
+                0.0
+            } else {
+                x
+            }
+        };
+        let b = DMatrix::from_fn(n, n, |_, _| next());
+        &b * b.transpose() + DMatrix::identity(n, n) * n as f64 * 0.1
+    }
+
+    #[test]
+    fn cholesky_solve_matches_nalgebra_for_odd_and_even_sizes() {
+        for n in 1..=27 {
+            let h = spd(n, n as u64);
+            let rhs = DVector::from_fn(n, |i, _| (i as f64 * 0.7).sin());
+            let want = h.clone().cholesky().expect("SPD").solve(&rhs);
+            let mut hv: Vec<f64> = h.as_slice().to_vec();
+            let mut z: Vec<f64> = rhs.as_slice().to_vec();
+            assert!(cholesky_solve(&mut hv, &mut z, n), "n = {n}");
+            for i in 0..n {
+                let tol = 1e-10 * (1.0 + want[i].abs());
+                assert!(
+                    (z[i] - want[i]).abs() < tol,
+                    "n = {n}, z[{i}] {} vs {}",
+                    z[i],
+                    want[i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn cholesky_solve_refuses_an_indefinite_matrix_at_either_column_of_a_pair() {
+        for (n, bad) in [(4, 0), (4, 1), (5, 3), (5, 4)] {
+            let mut h = spd(n, 3);
+            h[(bad, bad)] = -1.0;
+            let mut hv: Vec<f64> = h.as_slice().to_vec();
+            let mut z = vec![1.0; n];
+            assert!(
+                !cholesky_solve(&mut hv, &mut z, n),
+                "n = {n}, bad pivot {bad}"
+            );
+        }
     }
 }
