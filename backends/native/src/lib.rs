@@ -112,6 +112,26 @@ pub(crate) struct Robot {
     pub v_free: Vec<f64>,
     /// Offset of this robot's dofs in the stacked velocity vector.
     pub offset: usize,
+    /// `shared_tail[a nv + b]`: how many dofs the support chains of dofs `a` and `b` (each
+    /// dof with its ancestors) have in common — the length of their common tail.
+    /// (`u16`: a chain is never longer than that, and the table is small per env).
+    pub shared_tail: Vec<u16>,
+}
+
+/// [`Robot::shared_tail`] of a model.
+fn shared_tails(m: &Model) -> Vec<u16> {
+    let nv = m.nv;
+    let s = &m.dof_ancestor_start;
+    let chain =
+        |d: usize| core::iter::once(d).chain(m.dof_ancestors[s[d]..s[d + 1]].iter().copied());
+    let mut out = vec![0; nv * nv];
+    for a in 0..nv {
+        for b in 0..nv {
+            let n = chain(a).filter(|x| chain(b).any(|y| y == *x)).count();
+            out[a * nv + b] = u16::try_from(n).unwrap_or(u16::MAX);
+        }
+    }
+    out
 }
 
 /// The native backend.
@@ -159,6 +179,7 @@ impl NativeBackend {
                 geoms,
                 v_free: vec![0.0; m.nv],
                 offset,
+                shared_tail: shared_tails(m),
                 model: m.clone(),
             });
             offset += m.nv;

@@ -447,15 +447,12 @@ pub(crate) fn step(w: &mut NativeBackend, dt: f64) -> Result<StepStats, BackendE
                     if si.robot != sj.robot {
                         continue;
                     }
-                    let (ci, cj) = (
-                        &ws.chain[si.at..si.at + si.len],
-                        &ws.chain[sj.at..sj.at + sj.len],
-                    );
-                    let (ni, nj) = (ci.len(), cj.len());
-                    let mut common = 0;
-                    while common < ni.min(nj) && ci[ni - 1 - common] == cj[nj - 1 - common] {
-                        common += 1;
-                    }
+                    let common = if si.len == 0 || sj.len == 0 {
+                        0
+                    } else {
+                        let r = &w.robots[si.robot];
+                        usize::from(r.shared_tail[ws.chain[si.at] * r.model.nv + ws.chain[sj.at]])
+                    };
                     meet[n_meet] = (*si, *sj, common);
                     n_meet += 1;
                 }

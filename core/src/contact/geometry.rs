@@ -71,6 +71,7 @@ impl From<&Shape> for Collider {
 
 /// Radius of the smallest sphere about the collider's frame origin that contains it (infinite
 /// for a plane).
+#[inline]
 pub fn bounding_radius(c: &Collider) -> f64 {
     match *c {
         Collider::Plane => f64::INFINITY,
@@ -90,6 +91,7 @@ pub fn bounding_radius(c: &Collider) -> f64 {
 /// Conservative overlap test: false only when the pair is certainly farther apart than
 /// `margin`. Bounding spheres against each other; against a plane, the signed distance of the
 /// sphere's centre. Two planes never touch (their contact is undefined).
+#[inline]
 pub fn may_touch(a: &Collider, x_a: &Se3, b: &Collider, x_b: &Se3, margin: f64) -> bool {
     match (a, b) {
         (Collider::Plane, Collider::Plane) => false,
@@ -103,6 +105,7 @@ pub fn may_touch(a: &Collider, x_a: &Se3, b: &Collider, x_b: &Se3, margin: f64) 
 }
 
 /// Bounding sphere of `other` against the half-space of `x_plane`.
+#[inline]
 fn plane_may_touch(x_plane: &Se3, other: &Collider, x_other: &Se3, margin: f64) -> bool {
     let n = plane_normal(x_plane);
     n.dot(&(x_other.translation - x_plane.translation)) <= bounding_radius(other) + margin
