@@ -12,7 +12,6 @@
 //! maximum batch; passes on up to that many rows allocate nothing.
 
 use cojump_core::policy::elu;
-use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
 use rand_core::RngCore;
 use serde::{Deserialize, Serialize};
@@ -21,6 +20,30 @@ use crate::error::{shape, Result, TrainError};
 
 /// The paper's hidden sizes (actor and critic).
 pub const PAPER_HIDDEN: [usize; 4] = [512, 512, 256, 128];
+
+/// `dst = a · b` (or `+=`) by faer, then a clean SIMD state on this thread.
+///
+/// faer's AVX-512 kernels return with the upper halves of the vector registers dirty. Until a
+/// `vzeroupper`, every legacy-SSE instruction on that thread — all the elementwise loops of
+/// the default x86-64 build: bias + ELU, ELU′, bias gradients, Adam — pays a merge penalty:
+/// the forward's bias + ELU pass ran 4× slower after a GEMM than before it (5.8 against
+/// 1.4 ns per element on this project's machine), a third of the paper actor's forward.
+fn matmul(dst: MatMut<f32>, accum: Accum, a: MatRef<f32>, b: MatRef<f32>, alpha: f32, par: Par) {
+    faer::linalg::matmul::matmul(dst, accum, a, b, alpha, par);
+    clear_upper_simd_state();
+}
+
+/// `vzeroupper` where the CPU has AVX (see [`matmul`]); nothing elsewhere.
+#[inline]
+fn clear_upper_simd_state() {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX (checked just above). The instruction only zeroes the
+        // upper halves of the vector registers, which code compiled without AVX (this
+        // function and its callers) never keeps a value in.
+        unsafe { std::arch::x86_64::_mm256_zeroupper() }
+    }
+}
 
 /// faer parallelism for a thread count: 1 → sequential, `n` → `n` tasks on rayon's global pool.
 pub fn par_for_threads(threads: usize) -> Par {

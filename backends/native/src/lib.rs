@@ -186,6 +186,7 @@ impl NativeBackend {
         }
         let pairs = collision::pair_filters(scene, &robots)?;
         let solver = step::make_solver(settings.solver);
+        let geoms = robots.iter().map(|r| r.geoms.len()).sum();
         let mut b = NativeBackend {
             robots,
             statics: scene.statics.clone(),
@@ -193,7 +194,7 @@ impl NativeBackend {
             gravity: scene.gravity,
             settings,
             solver,
-            work: step::Workspace::new(offset),
+            work: step::Workspace::new(offset, geoms),
             time: 0.0,
         };
         for (i, r) in scene.robots.iter().enumerate() {

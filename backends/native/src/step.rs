@@ -88,11 +88,12 @@ pub(crate) struct Workspace {
 }
 
 impl Workspace {
-    pub(crate) fn new(nv_total: usize) -> Self {
+    /// Buffers for `nv_total` stacked dofs and `geoms` robot collision shapes.
+    pub(crate) fn new(nv_total: usize, geoms: usize) -> Self {
         let cap = 48;
         Workspace {
             contacts: Vec::with_capacity(64),
-            placed: Vec::with_capacity(64),
+            placed: Vec::with_capacity(geoms),
             tangents: Vec::with_capacity(64),
             blocks: Vec::with_capacity(64),
             layout: Vec::with_capacity(64),
