@@ -55,7 +55,7 @@ fn read_columns(csv: &Path) -> Result<Vec<Vec<f64>>, CliError> {
         .split(',')
         .map(str::trim)
         .collect();
-    // The first column of a name wins (`iteration` appears twice in `train.csv`).
+    // The first column of a name wins (older `train.csv` files repeat `iteration`).
     let idx = COLUMNS
         .iter()
         .map(|c| {

@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use cojump::plot::{plot_training_csv, PLOT_SIZE};
 
 /// The `train.csv` columns the plot reads, in `cojump train`'s order (`csv_header()` in
-/// src/cli/train.rs; `iteration` appears twice there, the trainer's own columns follow).
+/// src/cli/train.rs; the trainer's own columns follow), and an older file's repeated
+/// `iteration` (the plot reads the first column of a name).
 const HEADER: &str = "iteration,samples,timesteps,successes,episodes,success_rate,\
 peak_jumper_height,target_error,curriculum_stages,gravity,target_height_max,iteration,\
 total_samples,agent0_mean_reward,agent0_mean_episode_return,agent0_kl,agent0_std,\

@@ -266,6 +266,17 @@ fn cli_resume_continues_bit_for_bit() {
         let (_, rest) = last.split_once(',').unwrap();
         log.push_str(&format!("{it},{rest}\n"));
     }
+    // Every column name once; a run whose header still repeats `iteration` and `episodes`
+    // (older builds) gets today's names on resume (the rows below compare name=value).
+    let header = log.lines().next().unwrap().to_string();
+    let names: Vec<&str> = header.split(',').collect();
+    let unique: std::collections::BTreeSet<&str> = names.iter().copied().collect();
+    assert_eq!(unique.len(), names.len(), "repeated names in {header}");
+    let older = header
+        .replace(",trainer_iteration,", ",iteration,")
+        .replace(",rollout_episodes,", ",episodes,");
+    assert_ne!(older, header);
+    let log = log.replacen(&header, &older, 1);
     std::fs::write(&csv, log).unwrap();
 
     // No --seed: a resumed run keeps its own.

@@ -202,8 +202,20 @@ fn csv_header() -> String {
         }
     }
     h.push(',');
+    // Every name once (pandas would read a repeated one as `iteration.1`): the trainer's own
+    // iteration column, equal to the first, is `trainer_iteration` here.
+    h.push_str("trainer_");
     h.push_str(&cojump_trainers::IterStats::csv_header(2));
     h
+}
+
+/// The headers `cojump train` wrote before every column name was unique: the same columns,
+/// `iteration` and `episodes` repeated (a resumed run gets today's header).
+fn is_older_csv_header(header: &str) -> bool {
+    header
+        == csv_header()
+            .replace(",trainer_iteration,", ",iteration,")
+            .replace(",rollout_episodes,", ",episodes,")
 }
 
 fn fmt_opt(x: f64) -> String {
@@ -234,8 +246,14 @@ fn truncate_csv(path: &Path, iteration: u64) -> Result<(), CliError> {
     };
     let mut lines = text.lines();
     let mut kept = String::with_capacity(text.len());
+    let mut renamed = false;
     if let Some(header) = lines.next() {
-        kept.push_str(header);
+        if is_older_csv_header(header) {
+            kept.push_str(&csv_header());
+            renamed = true;
+        } else {
+            kept.push_str(header);
+        }
         kept.push('\n');
     }
     let mut dropped = 0usize;
@@ -253,6 +271,8 @@ fn truncate_csv(path: &Path, iteration: u64) -> Result<(), CliError> {
             "note: {}: {dropped} rows after the checkpoint's iteration {iteration} dropped",
             path.display()
         );
+    }
+    if dropped > 0 || renamed {
         write_atomic(path, &kept)?;
     }
     Ok(())

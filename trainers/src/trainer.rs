@@ -165,7 +165,7 @@ impl IterStats {
     /// Column names of [`IterStats::csv_row`] for `num_agents` agents.
     pub fn csv_header(num_agents: usize) -> String {
         let mut h = String::from(
-            "iteration,total_samples,episodes,mean_episode_length,samples_per_s,time_env_s,time_inference_s,time_update_s",
+            "iteration,total_samples,rollout_episodes,mean_episode_length,samples_per_s,time_env_s,time_inference_s,time_update_s",
         );
         for a in 0..num_agents {
             for f in [
