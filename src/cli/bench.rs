@@ -601,12 +601,11 @@ pub fn run(
     }
     let mut scenes = standard_scenes()?;
     if let Some(filter) = scene {
+        let all = scenes.iter().map(|s| s.name).collect::<Vec<_>>().join(", ");
         scenes.retain(|s| s.name.contains(filter));
         if scenes.is_empty() {
-            let names: Vec<&str> = standard_scenes()?.iter().map(|s| s.name).collect();
             return Err(CliError(format!(
-                "--scene {filter:?} matches none of the scenes: {}",
-                names.join(", ")
+                "--scene {filter:?} matches none of the scenes: {all}"
             )));
         }
     }
