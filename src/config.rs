@@ -35,7 +35,7 @@ use cojump_core::{CoreError, Model};
 use serde::{Deserialize, Serialize};
 
 /// The embedded presets: `(name, TOML text)`.
-pub const PRESETS: [(&str, &str); 10] = [
+pub const PRESETS: [(&str, &str); 9] = [
     (
         "aliengo-go1-base",
         include_str!("../configs/aliengo-go1-base.toml"),
@@ -43,10 +43,6 @@ pub const PRESETS: [(&str, &str); 10] = [
     (
         "aliengo-go1-initial-stage",
         include_str!("../configs/aliengo-go1-initial-stage.toml"),
-    ),
-    (
-        "aliengo-go1-initial-stage-sharp",
-        include_str!("../configs/aliengo-go1-initial-stage-sharp.toml"),
     ),
     (
         "paper-literal",

@@ -118,16 +118,11 @@ fn differences(a: &TaskConfig, b: &TaskConfig) -> Vec<String> {
 #[test]
 fn derived_presets_change_only_what_they_state() {
     let load = |n: &str| TaskConfig::preset(n).unwrap();
-    let cases: [(&str, &str, &[&str]); 8] = [
+    let cases: [(&str, &str, &[&str]); 7] = [
         (
             "aliengo-go1-initial-stage",
             "aliengo-go1-base",
             &["curriculum.gravity.schedule.first"],
-        ),
-        (
-            "aliengo-go1-initial-stage-sharp",
-            "aliengo-go1-initial-stage",
-            &["train.ppo.entropy_coef", "train.ppo.epochs"],
         ),
         (
             "ablation-no-gravity-curriculum",
