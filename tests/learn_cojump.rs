@@ -7,7 +7,8 @@
 //! episodes of the last 50 iterations must reach 5 %. Measured on the 2-core machine (seed 0):
 //! the first successes at 0.53 M samples, 33 % over iterations 250–300 (the earlier default,
 //! with an entropy bonus and 5 epochs: 0.6 M and 24 % over 200–325); the paper's literal
-//! reading stays at 0 % after 2.6 M (README, "Learning"). About 7 minutes on 2 cores; `cargo test --release
+//! reading stays at 0 % after 2.6 M (README, "Learning"). About 7 minutes on 2 cores with the earlier
+//! default, longer with 8 epochs (the update costs 1.6× per iteration); `cargo test --release
 //! --test learn_cojump -- --nocapture` prints the curve.
 
 use cojump::cli::train::TrainSettings;
