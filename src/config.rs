@@ -35,7 +35,7 @@ use cojump_core::{CoreError, Model};
 use serde::{Deserialize, Serialize};
 
 /// The embedded presets: `(name, TOML text)`.
-pub const PRESETS: [(&str, &str); 9] = [
+pub const PRESETS: [(&str, &str); 10] = [
     (
         "aliengo-go1-base",
         include_str!("../configs/aliengo-go1-base.toml"),
@@ -67,6 +67,10 @@ pub const PRESETS: [(&str, &str); 9] = [
     (
         "js01-go2-finetune-2m",
         include_str!("../configs/js01-go2-finetune-2m.toml"),
+    ),
+    (
+        "js01-go2-base",
+        include_str!("../configs/js01-go2-base.toml"),
     ),
     ("flip", include_str!("../configs/flip.toml")),
 ];

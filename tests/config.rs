@@ -118,7 +118,7 @@ fn differences(a: &TaskConfig, b: &TaskConfig) -> Vec<String> {
 #[test]
 fn derived_presets_change_only_what_they_state() {
     let load = |n: &str| TaskConfig::preset(n).unwrap();
-    let cases: [(&str, &str, &[&str]); 7] = [
+    let cases: [(&str, &str, &[&str]); 8] = [
         (
             "aliengo-go1-initial-stage",
             "aliengo-go1-base",
@@ -160,6 +160,17 @@ fn derived_presets_change_only_what_they_state() {
             "js01-go2-finetune-2m",
             "js01-go2-finetune",
             &["curriculum.target.height_max"],
+        ),
+        (
+            "js01-go2-base",
+            "aliengo-go1-base",
+            &[
+                "robots.launcher",
+                "robots.jumper",
+                "env.launcher.kp",
+                "env.launcher.kd",
+                "curriculum.target.height_max",
+            ],
         ),
         (
             "flip",
