@@ -5,7 +5,9 @@
 //!
 //! * **Statistics.** `timesteps` counts steps of the whole batch (skrl's count, the unit of the
 //!   paper's 15k/20k/25k gravity thresholds); `successes` and `episodes` count finished
-//!   episodes over all envs.
+//!   episodes over all envs, `stage_successes` and `stage_episodes` those among them that
+//!   began under the task parameters in force when they ended (what the success-rate gates
+//!   judge: an episode reset before a transition is not counted for the new stage).
 //! * **Curricula** are updated after every batch step; a transition changes the task parameters
 //!   of the *next* resets (episodes in flight keep theirs) and is kept for the log.
 //! * **Episode summaries** (the paper's metrics and every reward term's episode sum, per robot)
@@ -673,23 +675,15 @@ impl<B: PhysicsBackend + Send> MultiAgentVecEnv for CojumpTraining<B> {
         let out = self.venv.output();
         // The replay records: an auto-reset env starts a new one (with the parameters its
         // reset used, those before this step's curriculum update); the others log the step.
+        // A finished episode counts for the stage when its record's parameters (its reset's)
+        // are those in force now.
         let reset_params = *self.venv.task_params();
-        for (i, log) in self.logs.iter_mut().enumerate() {
-            if out.done(i) {
-                log.episode = self.venv.env(i).episodes() - 1;
-                log.params = reset_params;
-                log.actions.clear();
-            } else {
-                log.actions.push(self.actions_l[i]);
-                log.actions.push(self.actions_j[i]);
-            }
-        }
         self.stats.timesteps += 1;
         self.stats.samples += n as u64;
-        for i in 0..n {
+        for (i, log) in self.logs.iter_mut().enumerate() {
             if let Some(m) = out.metrics[i] {
-                self.stats.episodes += 1;
-                self.stats.successes += u64::from(m.success);
+                self.stats
+                    .count_episode(m.success, log.params == reset_params);
                 self.summary.episodes.push(m);
                 if let Some(t) = &out.final_terms[i] {
                     for r in 0..2 {
@@ -698,6 +692,14 @@ impl<B: PhysicsBackend + Send> MultiAgentVecEnv for CojumpTraining<B> {
                         }
                     }
                 }
+            }
+            if out.done(i) {
+                log.episode = self.venv.env(i).episodes() - 1;
+                log.params = reset_params;
+                log.actions.clear();
+            } else {
+                log.actions.push(self.actions_l[i]);
+                log.actions.push(self.actions_j[i]);
             }
         }
         let tr = self.curricula.update(&self.stats);

@@ -12,6 +12,8 @@ fn stats(timesteps: u64, successes: u64) -> TrainingStats {
         successes,
         episodes: successes,
         samples: timesteps,
+        stage_episodes: successes,
+        stage_successes: successes,
     }
 }
 
@@ -511,14 +513,65 @@ fn describe_for_progress_bars() {
     assert!(d.contains("flip: off (0.0 N·m)"), "{d}");
 }
 
-/// Statistics after `episodes` finished episodes of which `successes` succeeded.
+/// Statistics after `episodes` finished episodes of which `successes` succeeded, every one
+/// begun at the stage it ended in.
 fn ep_stats(episodes: u64, successes: u64) -> TrainingStats {
     TrainingStats {
         timesteps: episodes,
         successes,
         episodes,
         samples: 128 * episodes,
+        stage_episodes: episodes,
+        stage_successes: successes,
     }
+}
+
+#[test]
+fn a_block_judges_only_episodes_begun_at_its_stage() {
+    let mut c = target_on(PhaseSchedule::performance(100, 0.5)).unwrap();
+    let mut s = TrainingStats::default();
+    for _ in 0..100 {
+        s.count_episode(true, true);
+    }
+    let t = c.update(&s).expect("a full block at 100 %");
+    assert_eq!(t.to_stage, 1);
+    // The episodes in flight at the transition end next, all successes: begun at stage 0,
+    // they count overall but not for stage 1's block.
+    for _ in 0..300 {
+        s.count_episode(true, false);
+    }
+    assert_eq!((s.episodes, s.successes), (400, 400));
+    assert_eq!((s.stage_episodes, s.stage_successes), (100, 100));
+    assert!(c.update(&s).is_none(), "stale successes advanced the stage");
+    // Stage 1's own episodes: 99 do not fill the block, the 100th (49 % success) fails it,
+    // and a new block starts.
+    for k in 0..100 {
+        s.count_episode(k < 49, true);
+        let moved = c.update(&s);
+        assert!(moved.is_none(), "episode {k}");
+    }
+    assert_eq!(c.last_block_rate(), Some(0.49));
+    for k in 0..100 {
+        s.count_episode(k < 50, true);
+        if k < 99 {
+            assert!(c.update(&s).is_none());
+        }
+    }
+    assert_eq!(c.update(&s).map(|t| t.to_stage), Some(2));
+    assert_eq!(c.last_block_rate(), Some(0.5));
+}
+
+#[test]
+fn count_episode_keeps_the_stage_counts_within_the_overall_ones() {
+    let mut s = TrainingStats::default();
+    for k in 0u64..1000 {
+        s.count_episode(k % 3 == 0, k % 7 != 0);
+        assert!(s.stage_episodes <= s.episodes && s.stage_successes <= s.successes);
+        assert!(s.stage_successes <= s.stage_episodes && s.successes <= s.episodes);
+    }
+    assert_eq!(s.episodes, 1000);
+    assert_eq!(s.successes, 334);
+    assert_eq!(s.stage_episodes, 1000 - 143);
 }
 
 #[test]
@@ -564,6 +617,8 @@ fn performance_clock_is_independent_of_the_env_count() {
                 successes: s,
                 episodes: e,
                 samples: t * 128,
+                stage_episodes: e,
+                stage_successes: s,
             });
             assert!(t < 100_000);
         }

@@ -135,7 +135,9 @@ class VecEnv(VectorEnv):
 
     def stats(self) -> dict[str, int]:
         """The counters the curricula read: ``timesteps`` (batch steps), ``samples``
-        (env steps), ``episodes`` and ``successes`` (finished episodes, all envs)."""
+        (env steps), ``episodes`` and ``successes`` (finished episodes, all envs), and
+        ``stage_episodes`` and ``stage_successes`` (those of them begun under the task
+        parameters in force when they ended: what a success-rate schedule judges)."""
         return self._env.stats()
 
     def set_stats(
@@ -144,16 +146,22 @@ class VecEnv(VectorEnv):
         successes: Optional[int] = None,
         episodes: Optional[int] = None,
         samples: Optional[int] = None,
+        stage_episodes: Optional[int] = None,
+        stage_successes: Optional[int] = None,
     ) -> None:
         """Sets the counters given and updates the curricula from them, as after a training
         step (the next resets use the new task parameters; curricula never go back). A
-        schedule over episode windows (e.g. "≥ 60 % of 256 episodes") advances at most one
-        stage per window, so jumping several stages takes one call per window."""
+        schedule over episode windows (e.g. "≥ 50 % of 256 episodes") counts
+        ``stage_episodes`` and ``stage_successes`` and advances at most one stage per window,
+        so jumping several stages takes one call per window."""
         for name, v in (("timesteps", timesteps), ("successes", successes),
-                        ("episodes", episodes), ("samples", samples)):
+                        ("episodes", episodes), ("samples", samples),
+                        ("stage_episodes", stage_episodes),
+                        ("stage_successes", stage_successes)):
             if v is not None and v < 0:
                 raise EnvError(f"{name} must be ≥ 0, got {v}")
-        self._env.set_stats(timesteps, successes, episodes, samples)
+        self._env.set_stats(timesteps, successes, episodes, samples, stage_episodes,
+                            stage_successes)
 
     def curricula(self) -> list[dict[str, Any]]:
         """Each curriculum: ``name``, ``enabled``, ``stage``, ``num_stages``, ``description``."""

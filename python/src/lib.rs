@@ -229,6 +229,8 @@ fn stats_dict<'py>(py: Python<'py>, s: &TrainingStats) -> PyResult<Bound<'py, Py
     d.set_item("successes", s.successes)?;
     d.set_item("episodes", s.episodes)?;
     d.set_item("samples", s.samples)?;
+    d.set_item("stage_episodes", s.stage_episodes)?;
+    d.set_item("stage_successes", s.stage_successes)?;
     Ok(d)
 }
 
@@ -404,19 +406,24 @@ impl VecEnv {
         self.cfg.name.clone()
     }
 
-    /// The counters the curricula read: `{timesteps, successes, episodes, samples}`.
+    /// The counters the curricula read: `{timesteps, successes, episodes, samples,
+    /// stage_episodes, stage_successes}`.
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         stats_dict(py, self.env().stats())
     }
 
     /// Sets counters (those given) and advances the curricula to where they now stand.
-    #[pyo3(signature = (timesteps=None, successes=None, episodes=None, samples=None))]
+    #[pyo3(signature = (timesteps=None, successes=None, episodes=None, samples=None,
+        stage_episodes=None, stage_successes=None))]
+    #[allow(clippy::too_many_arguments)]
     fn set_stats(
         &mut self,
         timesteps: Option<u64>,
         successes: Option<u64>,
         episodes: Option<u64>,
         samples: Option<u64>,
+        stage_episodes: Option<u64>,
+        stage_successes: Option<u64>,
     ) {
         let env = self.env_mut();
         let mut s = *env.stats();
@@ -424,6 +431,8 @@ impl VecEnv {
         s.successes = successes.unwrap_or(s.successes);
         s.episodes = episodes.unwrap_or(s.episodes);
         s.samples = samples.unwrap_or(s.samples);
+        s.stage_episodes = stage_episodes.unwrap_or(s.stage_episodes);
+        s.stage_successes = stage_successes.unwrap_or(s.stage_successes);
         env.set_stats(s);
     }
 

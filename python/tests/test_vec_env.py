@@ -51,7 +51,8 @@ def test_spaces_shapes_and_dtypes():
     # The weighted terms sum to the rewards.
     np.testing.assert_allclose(info["reward_terms"].sum(axis=2), rew, rtol=1e-9, atol=1e-9)
     assert env.observation_space.contains(obs)
-    assert env.stats() == {"timesteps": 1, "samples": N, "episodes": 0, "successes": 0}
+    assert env.stats() == {"timesteps": 1, "samples": N, "episodes": 0, "successes": 0,
+                           "stage_episodes": 0, "stage_successes": 0}
 
 
 def test_same_step_autoreset_reports_the_finished_episode():
@@ -110,13 +111,18 @@ def test_counters_drive_the_curricula():
     gravity = [c for c in env.curricula() if c["name"] == "gravity"][0]
     assert gravity["enabled"] and gravity["stage"] == 0
     g0 = env.task_params()["gravity"]
-    # Episode-window schedules (≥ 60 % of 256 episodes) move at most one stage per window, so
-    # the counters climb window by window, every episode a success.
+    # Episode-window schedules (≥ 50 % of 256 episodes) judge the episodes begun at the
+    # stage: the overall counters alone move nothing.
     env.set_stats(episodes=256, successes=256)
-    assert env.stats()["episodes"] == 256 and env.stats()["timesteps"] == 0
+    assert [c for c in env.curricula() if c["name"] == "gravity"][0]["stage"] == 0
+    # They move at most one stage per window, so the counters climb window by window, every
+    # episode a success.
+    env.set_stats(stage_episodes=256, stage_successes=256)
+    assert env.stats()["stage_episodes"] == 256 and env.stats()["timesteps"] == 0
     assert [c for c in env.curricula() if c["name"] == "gravity"][0]["stage"] == 1
     for k in range(2, 12):
-        env.set_stats(timesteps=10**6 * k, episodes=256 * k, successes=256 * k)
+        env.set_stats(timesteps=10**6 * k, episodes=256 * k, successes=256 * k,
+                      stage_episodes=256 * k, stage_successes=256 * k)
     assert env.stats()["timesteps"] == 11 * 10**6
     gravity = [c for c in env.curricula() if c["name"] == "gravity"][0]
     assert gravity["stage"] == gravity["num_stages"] - 1

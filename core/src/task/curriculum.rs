@@ -78,6 +78,13 @@ pub struct TrainingStats {
     /// Env transitions since training began: `timesteps × envs` (the paper's clock counted in
     /// samples, independent of the number of envs).
     pub samples: u64,
+    /// Finished episodes that began under the task parameters in force when they ended: an
+    /// episode in flight across a curriculum transition is not one. A success-rate gate judges
+    /// a stage on these alone, so that its first block is not made of episodes begun under
+    /// the stage before (absent from older files: 0).
+    pub stage_episodes: u64,
+    /// The successful episodes among [`stage_episodes`](TrainingStats::stage_episodes).
+    pub stage_successes: u64,
 }
 
 impl TrainingStats {
@@ -88,6 +95,31 @@ impl TrainingStats {
             Counter::Successes => self.successes,
             Counter::Episodes => self.episodes,
             Counter::Samples => self.samples,
+        }
+    }
+
+    /// The value of one counter as a success-rate gate counts it: episodes and successes
+    /// begun under the current task parameters ([`stage_episodes`], [`stage_successes`]);
+    /// timesteps and samples as [`count`](Self::count).
+    ///
+    /// [`stage_episodes`]: TrainingStats::stage_episodes
+    /// [`stage_successes`]: TrainingStats::stage_successes
+    pub fn stage_count(&self, counter: Counter) -> u64 {
+        match counter {
+            Counter::Successes => self.stage_successes,
+            Counter::Episodes => self.stage_episodes,
+            Counter::Timesteps | Counter::Samples => self.count(counter),
+        }
+    }
+
+    /// Counts one finished episode; `on_stage`: it began under the task parameters in force
+    /// now.
+    pub fn count_episode(&mut self, success: bool, on_stage: bool) {
+        self.episodes += 1;
+        self.successes += u64::from(success);
+        if on_stage {
+            self.stage_episodes += 1;
+            self.stage_successes += u64::from(success);
         }
     }
 }
@@ -228,7 +260,10 @@ pub trait Curriculum {
 ///
 /// With `min_success_rate` the counts form **blocks** (a performance clock): when a block is
 /// full, the success rate of the episodes finished in it decides — at or above the rate the
-/// curriculum advances, below it a new block starts. `counter = "episodes"`, `first = every =
+/// curriculum advances, below it a new block starts. A block counts only the episodes that
+/// began under the task parameters in force when they ended
+/// ([`TrainingStats::stage_episodes`]): the episodes in flight at a transition were begun at
+/// the stage before and say nothing of the new one. `counter = "episodes"`, `first = every =
 /// 256`, `min_success_rate = 0.7` reads "advance once 70 % of a block of 256 episodes
 /// succeed", whatever the number of envs.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -394,18 +429,28 @@ impl Progress {
         } else {
             schedule.every
         };
-        let done = stats
-            .count(schedule.counter)
-            .saturating_sub(self.phase_start.count(schedule.counter));
+        let rate = schedule.min_success_rate;
+        // A rated block counts only episodes begun at the stage it judges.
+        let count = |s: &TrainingStats| {
+            if rate > 0.0 {
+                s.stage_count(schedule.counter)
+            } else {
+                s.count(schedule.counter)
+            }
+        };
+        let done = count(stats).saturating_sub(count(&self.phase_start));
         if done < need {
             return false;
         }
-        let rate = schedule.min_success_rate;
         if rate <= 0.0 {
             return true;
         }
-        let episodes = stats.episodes.saturating_sub(self.phase_start.episodes);
-        let successes = stats.successes.saturating_sub(self.phase_start.successes);
+        let episodes = stats
+            .stage_episodes
+            .saturating_sub(self.phase_start.stage_episodes);
+        let successes = stats
+            .stage_successes
+            .saturating_sub(self.phase_start.stage_successes);
         let got = if episodes == 0 {
             0.0
         } else {
