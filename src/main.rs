@@ -154,6 +154,9 @@ enum Command {
         /// Fix the platform direction, degrees from the launcher's heading (0 … 180).
         #[arg(long)]
         yaw: Option<f64>,
+        /// Fix the settling delay, s (both ends of its range; the full task's is 1.0–1.6 s).
+        #[arg(long)]
+        delay: Option<f64>,
         /// Episodes per seed.
         #[arg(long, default_value_t = 32)]
         episodes: usize,
@@ -387,6 +390,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             config,
             height,
             yaw,
+            delay,
             episodes,
             seeds,
             first_seed,
@@ -405,6 +409,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
                 threads,
                 height,
                 yaw,
+                delay,
                 stage: stage.parse()?,
                 episode_length,
                 json,

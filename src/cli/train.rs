@@ -710,6 +710,8 @@ pub struct EvalRun {
     pub height: Option<f64>,
     /// Fixed platform direction, degrees from the launcher's heading.
     pub yaw: Option<f64>,
+    /// Fixed settling delay, s (both ends of the delay range).
+    pub delay: Option<f64>,
     /// Episode length, s, instead of the config's (the paper's episodes are 10 s): the
     /// time-averaged power is taken over the episode, so it depends on it.
     pub episode_length: Option<f64>,
@@ -731,6 +733,7 @@ impl Default for EvalRun {
             threads: 2,
             height: None,
             yaw: None,
+            delay: None,
             stage: Stage::Final,
             episode_length: None,
             json: false,
@@ -869,7 +872,7 @@ pub fn eval_env_seed(seed: u64) -> u64 {
 
 /// The task parameters of `run.stage` (`current`: `current`, a run's curricula now), with the
 /// platform height fixed at `run.height` when given (the paper's Table I rows, 0.9 and 1.2 m)
-/// and its direction at `run.yaw` degrees.
+/// and its direction at `run.yaw` degrees, and the settling delay at `run.delay` s.
 pub fn eval_params(
     cfg: &TaskConfig,
     run: &EvalRun,
@@ -901,6 +904,15 @@ pub fn eval_params(
         }
         params.target_yaw_min = deg.to_radians();
         params.target_yaw_max = deg.to_radians();
+    }
+    if let Some(t) = run.delay {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(CliError(format!(
+                "--delay must be finite and ≥ 0 s, got {t}"
+            )));
+        }
+        params.settling_delay_min = t;
+        params.settling_delay_max = t;
     }
     Ok(params)
 }

@@ -32,7 +32,8 @@
 //!   Robot L: stay (zero horizontal velocity, its initial heading, its initial base height).
 //!   The yaw-rate command is 0 for both.
 //! - **Settling delay.** `t_delay ~ U[settling_delay_min, settling_delay_max]`, rounded to
-//!   policy steps; during it both actions are replaced by zeros (the robots hold `q̃`) and the
+//!   policy steps; during it both actions are replaced by zeros (the robots hold `q̃`, with
+//!   each robot's stand gains [`RobotSettings::settle_kp`] / `settle_kd` where set) and the
 //!   phases do not advance (a prone jumper standing up may hop; that is not the jump). The
 //!   *applied* action (zeros during the delay, else the clipped action) is what the
 //!   observation's previous action and the action-rate/smoothness terms see.
@@ -103,6 +104,21 @@ pub struct RobotSettings {
     pub kd: f64,
     /// Action scale `β` of `q* = q̃ + β u`, rad per unit action.
     pub action_scale: f64,
+    /// Stiffness of the stand during the settling delay, N·m/rad (before the randomised gain
+    /// multiplier); `None`: `kp`. The delay holds the default pose with no policy, as a real
+    /// robot's stand controller does until the policy takes over; a launcher whose policy gains
+    /// let it sag and tip under the stack (Js01 at 300 N·m/rad) needs a stiffer stand here.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub settle_kp: Option<f64>,
+    /// Damping of the stand during the settling delay, N·m·s/rad; `None`: `kd`.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub settle_kd: Option<f64>,
 }
 
 impl RobotSettings {
@@ -115,6 +131,8 @@ impl RobotSettings {
             kp,
             kd,
             action_scale: 0.5,
+            settle_kp: None,
+            settle_kd: None,
         }
     }
 
@@ -126,6 +144,8 @@ impl RobotSettings {
             kp,
             kd,
             action_scale: 0.25,
+            settle_kp: None,
+            settle_kd: None,
         }
     }
 
@@ -135,6 +155,14 @@ impl RobotSettings {
         }
         if !(self.action_scale.is_finite() && self.action_scale > 0.0) {
             return Err(invalid(key, "action_scale must be finite and > 0"));
+        }
+        for g in [self.settle_kp, self.settle_kd].into_iter().flatten() {
+            if !(g.is_finite() && g >= 0.0) {
+                return Err(invalid(
+                    key,
+                    "settle_kp and settle_kd must be finite and ≥ 0",
+                ));
+            }
         }
         Ok(())
     }
@@ -321,6 +349,8 @@ struct Agent {
     feet: [(usize, Se3); 4],
     data: Data,
     gains: RobotSettings,
+    /// This episode's randomised gain multipliers `(Kp, Kd)`.
+    gain_scale: (f64, f64),
     pd: PdController,
     /// `v` index of the first actuated joint (torque/target vectors start there).
     v0: usize,
@@ -392,6 +422,7 @@ impl Agent {
             stance,
             feet,
             gains,
+            gain_scale: (1.0, 1.0),
             pd,
             v0,
             stand_height,
@@ -415,16 +446,24 @@ impl Agent {
         })
     }
 
+    /// The PD gains of the settling delay's stand (`settle`) or of the policy, times this
+    /// episode's multipliers.
+    fn use_gains(&mut self, settle: bool) {
+        let g = &self.gains;
+        let (kp, kd) = if settle {
+            (g.settle_kp.unwrap_or(g.kp), g.settle_kd.unwrap_or(g.kd))
+        } else {
+            (g.kp, g.kd)
+        };
+        let (kp, kd) = (kp * self.gain_scale.0, kd * self.gain_scale.1);
+        self.pd.kp.iter_mut().for_each(|k| *k = kp);
+        self.pd.kd.iter_mut().for_each(|k| *k = kd);
+    }
+
     /// Back to the default pose's targets with the episode's gains and lag.
     fn reset(&mut self, kp_gain: f64, kd_gain: f64, lag: f64) -> Result<(), CoreError> {
-        self.pd
-            .kp
-            .iter_mut()
-            .for_each(|k| *k = self.gains.kp * kp_gain);
-        self.pd
-            .kd
-            .iter_mut()
-            .for_each(|k| *k = self.gains.kd * kd_gain);
+        self.gain_scale = (kp_gain, kd_gain);
+        self.use_gains(false);
         for s in 0..12 {
             self.target_model[self.map.idx_v[s] - self.v0] = self.stance[s];
         }
@@ -954,6 +993,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
                 }
             });
             self.agents[r].apply_action(&applied);
+            self.agents[r].use_gains(settling);
             self.agents[r].base_force_max = 0.0;
         }
 
