@@ -1,4 +1,5 @@
-//! The policy shipped in `policies/aliengo-go1-base/` (README, "Learning"): it loads as an
+//! The policies shipped in `policies/aliengo-go1-base/` and `policies/js01-go2/` (README,
+//! "Learning"). The Aliengo–Go1 one: it loads as an
 //! exported folder, it was exported at the end of the curriculum, and it still does the
 //! Co-jump on the full task — a regression in the physics, the task or the policy format that
 //! breaks a trained policy shows here. Deterministic actions: the result is the same on every
@@ -10,12 +11,13 @@ mod common;
 use serde_json::Value;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/policies/aliengo-go1-base");
+const JS01_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/policies/js01-go2");
 
-#[test]
-fn the_shipped_policy_was_exported_at_the_full_task() {
-    let text = std::fs::read_to_string(format!("{DIR}/task_params.json")).unwrap();
+/// `dir`'s task parameters are `preset`'s final stage: it was exported at the full task.
+fn exported_at_the_full_task(dir: &str, preset: &str) {
+    let text = std::fs::read_to_string(format!("{dir}/task_params.json")).unwrap();
     let shipped: Value = serde_json::from_str(&text).unwrap();
-    let (code, out, err) = common::cojump(&["task", "--config", "aliengo-go1-base"]);
+    let (code, out, err) = common::cojump(&["task", "--config", preset]);
     assert_eq!(code, 0, "{err}");
     let task: Value = serde_json::from_str(&out).unwrap();
     let full = &task["curriculum"]["final_params"];
@@ -32,27 +34,52 @@ fn the_shipped_policy_was_exported_at_the_full_task() {
         let (a, b) = (shipped[key].as_f64().unwrap(), full[key].as_f64().unwrap());
         assert!(
             (a - b).abs() < 1e-9,
-            "{key}: shipped {a}, the preset's final stage {b}"
+            "{dir}: {key}: shipped {a}, {preset}'s final stage {b}"
         );
     }
 }
 
-#[test]
-fn the_shipped_policy_co_jumps_on_the_full_task() {
+/// Deterministic success of `dir` over 16 episodes of seed 0 at platform height `h`.
+fn success_at(dir: &str, h: &str) -> (f64, Value) {
     let doc = common::cojump_json(&[
         "eval",
         "--policy",
-        DIR,
+        dir,
         "--episodes",
         "16",
         "--seeds",
         "1",
         "--height",
-        "0.8",
+        h,
         "--json",
     ]);
-    let over = &doc["over_seeds"];
-    let rate = over["success_rate"]["mean"].as_f64().unwrap();
+    let rate = doc["over_seeds"]["success_rate"]["mean"].as_f64().unwrap();
+    (rate, doc)
+}
+
+#[test]
+fn the_shipped_policy_was_exported_at_the_full_task() {
+    exported_at_the_full_task(DIR, "aliengo-go1-base");
+}
+
+#[test]
+fn the_js01_go2_policy_was_exported_at_the_full_task() {
+    exported_at_the_full_task(JS01_DIR, "js01-go2-base");
+}
+
+#[test]
+fn the_js01_go2_policy_co_jumps_at_1_2_m() {
+    // 3 × 64 episodes measured at the exported checkpoint: see policies/js01-go2/README.md.
+    let (rate, doc) = success_at(JS01_DIR, "1.2");
+    assert!(rate >= 0.5, "success {rate} over 16 episodes at 1.2 m");
+    let p = &doc["task_params"];
+    assert_eq!(p["settling_delay_max"].as_f64(), Some(1.6));
+    assert_eq!(p["init_orientation"].as_f64(), Some(1.0));
+}
+
+#[test]
+fn the_shipped_policy_co_jumps_on_the_full_task() {
+    let (rate, doc) = success_at(DIR, "0.8");
     assert!(rate >= 0.5, "success {rate} over 16 episodes at 0.8 m");
     let p = &doc["task_params"];
     assert_eq!(p["settling_delay_min"].as_f64(), Some(1.0));
