@@ -67,23 +67,29 @@ fn the_js01_go2_policy_was_exported_at_the_full_task() {
     exported_at_the_full_task(JS01_DIR, "js01-go2-base");
 }
 
-#[test]
-fn the_js01_go2_policy_co_jumps_at_1_2_m() {
-    // 3 × 64 episodes measured at the exported checkpoint: see policies/js01-go2/README.md.
-    let (rate, doc) = success_at(JS01_DIR, "1.2");
-    assert!(rate >= 0.5, "success {rate} over 16 episodes at 1.2 m");
+/// `dir` co-jumps on the full task at platform height `h`: ≥ 50 % over 16 episodes, evaluated
+/// with the full task's settling delay and prone start.
+fn co_jumps_on_the_full_task(dir: &str, h: &str) {
+    let (rate, doc) = success_at(dir, h);
+    assert!(
+        rate >= 0.5,
+        "{dir}: success {rate} over 16 episodes at {h} m"
+    );
     let p = &doc["task_params"];
+    assert_eq!(p["settling_delay_min"].as_f64(), Some(1.0));
     assert_eq!(p["settling_delay_max"].as_f64(), Some(1.6));
     assert_eq!(p["init_orientation"].as_f64(), Some(1.0));
 }
 
 #[test]
+fn the_js01_go2_policy_co_jumps_at_1_2_m() {
+    // 3 × 64 episodes measured at the exported checkpoint: see policies/js01-go2/README.md.
+    co_jumps_on_the_full_task(JS01_DIR, "1.2");
+}
+
+#[test]
 fn the_shipped_policy_co_jumps_on_the_full_task() {
-    let (rate, doc) = success_at(DIR, "0.8");
-    assert!(rate >= 0.5, "success {rate} over 16 episodes at 0.8 m");
-    let p = &doc["task_params"];
-    assert_eq!(p["settling_delay_min"].as_f64(), Some(1.0));
-    assert_eq!(p["init_orientation"].as_f64(), Some(1.0));
+    co_jumps_on_the_full_task(DIR, "0.8");
 }
 
 #[test]
