@@ -277,6 +277,26 @@ enum Command {
         #[command(flatten)]
         outputs: ReplayOutputs,
     },
+    /// Overlay several training runs (their train.csv) in one PNG: training success rate,
+    /// curriculum stages, gravity, peak jumper height, landing error and launcher power over
+    /// samples, e.g. a preset beside its ablations. Prints what was drawn of each run (JSON).
+    Plot {
+        /// Run directory (from `cojump train`) or a train.csv; repeat once per run.
+        #[arg(long = "run", required = true)]
+        runs: Vec<PathBuf>,
+        /// Legend label of each --run, in order (default: the run directory's name).
+        #[arg(long = "label")]
+        labels: Vec<String>,
+        /// Iterations in the trailing window of the success rate and the means.
+        #[arg(long, default_value_t = 50)]
+        window: usize,
+        /// Draw each run only up to this many samples (an equal budget).
+        #[arg(long)]
+        max_samples: Option<f64>,
+        /// Output PNG, written atomically.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Robot J's base trajectories towards several targets (every --yaw × --height) in one
     /// PNG, the same episode otherwise.
     Trajectories {
@@ -517,6 +537,35 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
                 stage: stage.parse()?,
             };
             cli::replay::replay(&mut src, &spec, &backend, &outs).map(Some)
+        }
+        Command::Plot {
+            runs,
+            labels,
+            window,
+            max_samples,
+            out,
+        } => {
+            if !labels.is_empty() && labels.len() != runs.len() {
+                return Err(CliError(format!(
+                    "{} --label for {} --run: give one per run, in order, or none",
+                    labels.len(),
+                    runs.len()
+                )));
+            }
+            let mut labels = labels.into_iter();
+            let runs: Vec<_> = runs
+                .iter()
+                .map(|p| cojump::plot::compare::Run::from_path(p, labels.next()))
+                .collect();
+            let options = cojump::plot::compare::CompareOptions {
+                window,
+                max_samples,
+            };
+            let drawn = cojump::plot::compare::plot_runs(&runs, &options, &out)?;
+            Ok(Some(serde_json::json!({
+                "out": out.display().to_string(),
+                "runs": drawn,
+            })))
         }
         Command::Trajectories {
             source,

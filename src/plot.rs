@@ -13,6 +13,8 @@ use plotters::style::{register_font, FontStyle};
 
 use crate::cli::CliError;
 
+pub mod compare;
+
 /// Width and height of the PNG, pixels.
 pub const PLOT_SIZE: (u32, u32) = (1200, 900);
 
@@ -46,6 +48,13 @@ fn register() -> Result<(), CliError> {
 
 /// The CSV's needed columns, one `Vec` per entry of [`COLUMNS`]; NaN marks an empty field.
 fn read_columns(csv: &Path) -> Result<Vec<Vec<f64>>, CliError> {
+    read_named_columns(csv, &COLUMNS)
+}
+
+/// The CSV's columns named `columns` (the first must be `samples`), one `Vec` each; NaN marks
+/// an empty field. A missing file or column, or fewer than 2 rows with `samples`, is an error
+/// naming the file.
+pub(crate) fn read_named_columns(csv: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>, CliError> {
     let text =
         std::fs::read_to_string(csv).map_err(|e| CliError(format!("{}: {e}", csv.display())))?;
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
@@ -56,7 +65,7 @@ fn read_columns(csv: &Path) -> Result<Vec<Vec<f64>>, CliError> {
         .map(str::trim)
         .collect();
     // The first column of a name wins (older `train.csv` files repeat `iteration`).
-    let idx = COLUMNS
+    let idx = columns
         .iter()
         .map(|c| {
             header
@@ -65,7 +74,7 @@ fn read_columns(csv: &Path) -> Result<Vec<Vec<f64>>, CliError> {
                 .ok_or_else(|| CliError(format!("{}: missing column `{c}`", csv.display())))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let mut cols = vec![Vec::new(); COLUMNS.len()];
+    let mut cols = vec![Vec::new(); columns.len()];
     for line in lines {
         let fields: Vec<&str> = line.split(',').collect();
         for (col, &i) in cols.iter_mut().zip(&idx) {
@@ -117,6 +126,20 @@ pub(crate) fn y_range(series: &[&[(f64, f64)]], include_zero: bool) -> std::ops:
         0.5 * lo.abs().max(1.0)
     };
     (lo - pad)..(hi + pad)
+}
+
+/// A sample count as an axis label: `1.5M`, `250k`, `2.0G`.
+pub(crate) fn sample_label(v: &f64) -> String {
+    let a = v.abs();
+    if a >= 1e9 {
+        format!("{:.1}G", v / 1e9)
+    } else if a >= 1e6 {
+        format!("{:.1}M", v / 1e6)
+    } else if a >= 1e3 {
+        format!("{:.0}k", v / 1e3)
+    } else {
+        format!("{v:.0}")
+    }
 }
 
 pub(crate) fn draw_err<E: std::fmt::Display>(png: &Path) -> impl Fn(E) -> CliError + '_ {
@@ -209,18 +232,7 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
             (a.min(v), b.max(v))
         });
     let xr = if x1 > x0 { x0..x1 } else { x0..x0 + 1.0 };
-    let xlabel = |v: &f64| {
-        let a = v.abs();
-        if a >= 1e9 {
-            format!("{:.1}G", v / 1e9)
-        } else if a >= 1e6 {
-            format!("{:.1}M", v / 1e6)
-        } else if a >= 1e3 {
-            format!("{:.0}k", v / 1e3)
-        } else {
-            format!("{v:.0}")
-        }
-    };
+    let xlabel = sample_label;
 
     let root = BitMapBackend::new(path, PLOT_SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(&de)?;
