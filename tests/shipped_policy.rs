@@ -81,6 +81,42 @@ fn co_jumps_on_the_full_task(dir: &str, h: &str) {
     assert_eq!(p["init_orientation"].as_f64(), Some(1.0));
 }
 
+/// `dir/policy.json`'s PD gains are those of its `config.toml`: the policy's, and the stand
+/// gains of the settling delay (the policy's where the config sets none; `policy.json` files
+/// exported before the stand gains existed leave them out, which means the same).
+fn policy_json_gains_are_the_configs(dir: &str) {
+    let meta: Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}/policy.json")).unwrap())
+            .unwrap();
+    let task = common::cojump_json(&["task", "--config", &format!("{dir}/config.toml")]);
+    for robot in ["launcher", "jumper"] {
+        let (m, a) = (&meta["robots"][robot], &task["action"][robot]);
+        assert_eq!(m["kp"], a["kp"], "{dir}: {robot} kp");
+        assert_eq!(m["kd"], a["kd"], "{dir}: {robot} kd");
+        for (settle, own) in [("settle_kp", "kp"), ("settle_kd", "kd")] {
+            let want = a.get(settle).unwrap_or(&a[own]);
+            match m.get(settle) {
+                Some(v) => assert_eq!(v, want, "{dir}: {robot} {settle}"),
+                None => assert!(a.get(settle).is_none(), "{dir}: {robot} {settle} missing"),
+            }
+        }
+    }
+}
+
+#[test]
+fn the_shipped_policies_list_their_configs_gains() {
+    policy_json_gains_are_the_configs(DIR);
+    policy_json_gains_are_the_configs(JS01_DIR);
+    // The Js01 stack stands on its stand gains through the delay (tests/settle_gains.rs): a
+    // deployment must be told.
+    let meta: Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{JS01_DIR}/policy.json")).unwrap())
+            .unwrap();
+    let l = &meta["robots"]["launcher"];
+    assert!(l["settle_kp"].as_f64().unwrap() > l["kp"].as_f64().unwrap());
+    assert!(meta["settle"].as_str().unwrap().contains("settle_kp"));
+}
+
 #[test]
 fn the_js01_go2_policy_co_jumps_at_1_2_m() {
     // 3 × 64 episodes measured at the exported checkpoint: see policies/js01-go2/README.md.

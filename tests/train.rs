@@ -98,6 +98,12 @@ fn train_resume_eval_export() {
         serde_json::from_str(&std::fs::read_to_string(exp.join("policy.json")).unwrap()).unwrap();
     assert_eq!(meta["robots"]["jumper"]["model"], "go1");
     assert_eq!(meta["policy_dt"], 0.02);
+    // No stand gains in the config: the delay stands on the policy's gains.
+    for robot in ["launcher", "jumper"] {
+        let r = &meta["robots"][robot];
+        assert_eq!((&r["settle_kp"], &r["settle_kd"]), (&r["kp"], &r["kd"]));
+        assert!(r["kp"].as_f64().unwrap() > 0.0);
+    }
     for robot in ["launcher", "jumper"] {
         let bytes = std::fs::read(exp.join(format!("{robot}.cjpol"))).unwrap();
         let mut p = MlpPolicy::from_bytes(&bytes).unwrap();

@@ -1094,6 +1094,8 @@ pub fn export(dir: &Path, out: &Path) -> Result<Value, CliError> {
                 "default_joint_pos": cojump_core::scenes::default_stance(&l.name),
                 "action_scale": cfg.env.launcher.action_scale,
                 "kp": cfg.env.launcher.kp, "kd": cfg.env.launcher.kd,
+                "settle_kp": cfg.env.launcher.settle_kp.unwrap_or(cfg.env.launcher.kp),
+                "settle_kd": cfg.env.launcher.settle_kd.unwrap_or(cfg.env.launcher.kd),
             },
             "jumper": {
                 "model": j.name,
@@ -1101,11 +1103,17 @@ pub fn export(dir: &Path, out: &Path) -> Result<Value, CliError> {
                 "default_joint_pos": cojump_core::scenes::default_stance(&j.name),
                 "action_scale": cfg.env.jumper.action_scale,
                 "kp": cfg.env.jumper.kp, "kd": cfg.env.jumper.kd,
+                "settle_kp": cfg.env.jumper.settle_kp.unwrap_or(cfg.env.jumper.kp),
+                "settle_kd": cfg.env.jumper.settle_kd.unwrap_or(cfg.env.jumper.kd),
             },
         },
         "action": "q* = default_joint_pos + action_scale * clip(policy(obs), ±action_clip)",
         "action_clip": cfg.env.action_clip,
         "joint_order": "FL, FR, RL, RR × hip, thigh, calf",
+        // A deployment stands the robots the way training did before the policy took over.
+        "settle": "before the policy runs: hold default_joint_pos on settle_kp / settle_kd \
+                   through the settling delay (the full task's is settling_delay_min … \
+                   settling_delay_max s of task_params.json); then the policy, on kp / kd",
     });
     let mpath = out.join("policy.json");
     write_atomic(
