@@ -18,6 +18,21 @@ pub mod compare;
 /// Width and height of the PNG, pixels.
 pub const PLOT_SIZE: (u32, u32) = (1200, 900);
 
+/// matplotlib's `tab10` colours (blue, orange, green, red, purple, brown, pink, grey, olive,
+/// cyan), the one palette of every plot.
+pub(crate) const TAB10: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
 /// DejaVu Sans (Bitstream Vera license, `assets/DejaVuSans-LICENSE.txt`).
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
@@ -241,12 +256,7 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
         .map_err(&de)?;
     let panels = root.split_evenly((4, 1));
 
-    let launcher = RGBColor(31, 119, 180);
-    let jumper = RGBColor(214, 39, 40);
-    let green = RGBColor(44, 160, 44);
-    let purple = RGBColor(148, 103, 189);
-    let orange = RGBColor(255, 127, 14);
-    let brown = RGBColor(140, 86, 75);
+    let [launcher, orange, green, jumper, purple, brown, ..] = TAB10;
     type Series = (Vec<(f64, f64)>, &'static str, RGBColor);
     // (caption, left y label, left series, right y label, right series)
     type Panel = (

@@ -18,20 +18,8 @@ fn dir(name: &str) -> PathBuf {
 
 /// The PNG's size and its pixels as RGB.
 fn decode(p: &Path) -> ((u32, u32), Vec<[u8; 3]>) {
-    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
-    let mut r = dec.read_info().unwrap();
-    let mut buf = vec![0; r.output_buffer_size()];
-    let info = r.next_frame(&mut buf).unwrap();
-    let ch = match info.color_type {
-        png::ColorType::Rgb => 3,
-        png::ColorType::Rgba => 4,
-        c => panic!("unexpected PNG colour type {c:?}"),
-    };
-    let rgb = buf[..info.buffer_size()]
-        .chunks(ch)
-        .map(|p| [p[0], p[1], p[2]])
-        .collect();
-    ((info.width, info.height), rgb)
+    let (w, h, rgb) = common::png_rgb(p);
+    ((w, h), rgb)
 }
 
 /// Pixels of exactly `c`.

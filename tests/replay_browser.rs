@@ -35,25 +35,8 @@ struct Shot {
 }
 
 fn decode(p: &Path) -> Shot {
-    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(p).unwrap()));
-    let mut r = dec.read_info().unwrap();
-    let mut buf = vec![0; r.output_buffer_size()];
-    let info = r.next_frame(&mut buf).unwrap();
-    let ch = match info.color_type {
-        png::ColorType::Rgb => 3,
-        png::ColorType::Rgba => 4,
-        c => panic!("unexpected PNG colour type {c:?}"),
-    };
-    assert_eq!(info.bit_depth, png::BitDepth::Eight);
-    let rgb = buf[..info.buffer_size()]
-        .chunks(ch)
-        .map(|p| [p[0], p[1], p[2]])
-        .collect();
-    Shot {
-        width: info.width,
-        height: info.height,
-        rgb,
-    }
+    let (width, height, rgb) = common::png_rgb(p);
+    Shot { width, height, rgb }
 }
 
 /// Pixels of Robot L's blue and Robot J's orange-red (every shade the lighting gives them).

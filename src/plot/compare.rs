@@ -15,6 +15,7 @@ use plotters::prelude::*;
 
 use super::{
     draw_err, draw_legend, draw_mesh, read_named_columns, sample_label, write_png_atomic, y_range,
+    TAB10,
 };
 use crate::cli::CliError;
 
@@ -22,7 +23,7 @@ use crate::cli::CliError;
 pub const COMPARE_SIZE: (u32, u32) = (1400, 1050);
 
 /// The most runs one plot draws (one distinct colour each).
-pub const MAX_RUNS: usize = 10;
+pub const MAX_RUNS: usize = TAB10.len();
 
 /// The columns read from each `train.csv`.
 const COLUMNS: [&str; 8] = [
@@ -34,20 +35,6 @@ const COLUMNS: [&str; 8] = [
     "peak_jumper_height",
     "target_error",
     "power_launcher",
-];
-
-/// matplotlib's `tab10`: ten colours told apart at a glance.
-const PALETTE: [RGBColor; MAX_RUNS] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
 ];
 
 /// One run to draw: its `train.csv` and its legend label.
@@ -259,7 +246,6 @@ pub fn plot_runs(
         .iter()
         .map(|c| {
             let (succ, eps) = (increments(&c[1]), increments(&c[2]));
-            let weights = &eps;
             (
                 c[0].clone(),
                 [
@@ -269,9 +255,9 @@ pub fn plot_runs(
                         .collect(),
                     c[3].clone(),
                     c[4].clone(),
-                    trailing_mean(&c[5], weights, w),
-                    trailing_mean(&c[6], weights, w),
-                    trailing_mean(&c[7], weights, w),
+                    trailing_mean(&c[5], &eps, w),
+                    trailing_mean(&c[6], &eps, w),
+                    trailing_mean(&c[7], &eps, w),
                 ],
             )
         })
@@ -357,7 +343,7 @@ fn render(
         mesh.x_labels(7).x_label_formatter(&sample_label);
         draw_mesh(&mut mesh, ylabel, bottom.then_some("samples"), path)?;
         for (i, p) in pts.into_iter().enumerate() {
-            let colour = PALETTE[i % MAX_RUNS];
+            let colour = TAB10[i % MAX_RUNS];
             let drawn = chart
                 .draw_series(LineSeries::new(p, colour.stroke_width(2)))
                 .map_err(&de)?;

@@ -11,10 +11,10 @@ use plotters::prelude::*;
 
 use super::Replay;
 use crate::cli::CliError;
-use crate::plot::{draw_err, draw_legend, draw_mesh, write_png_atomic, y_range};
+use crate::plot::{draw_err, draw_legend, draw_mesh, write_png_atomic, y_range, TAB10};
 
-const LAUNCHER: RGBColor = RGBColor(31, 119, 180);
-const JUMPER: RGBColor = RGBColor(214, 39, 40);
+const LAUNCHER: RGBColor = TAB10[0];
+const JUMPER: RGBColor = TAB10[3];
 
 /// Size of [`episode_png`], pixels.
 pub const EPISODE_SIZE: (u32, u32) = (1200, 1000);
@@ -100,12 +100,7 @@ fn draw_episode(replay: &Replay, path: &Path) -> Result<(), CliError> {
     let flight = spans(replay, |k| frames[k].phase[1] == 1);
     let landing = spans(replay, |k| frames[k].phase[1] == 2);
 
-    let leg_colours = [
-        RGBColor(31, 119, 180),
-        RGBColor(255, 127, 14),
-        RGBColor(44, 160, 44),
-        RGBColor(148, 103, 189),
-    ];
+    let leg_colours = [TAB10[0], TAB10[1], TAB10[2], TAB10[4]];
     let joint_names = ["hip", "thigh", "calf"];
     for (i, area) in panels.iter().enumerate() {
         let last = i == 3;
@@ -174,16 +169,8 @@ fn draw_episode(replay: &Replay, path: &Path) -> Result<(), CliError> {
             Rectangle::new([(a, yr.start), (b, yr.end)], c.mix(0.18).filled())
         };
         let mut bands = vec![shade(0.0, settle, RGBColor(120, 120, 120))];
-        bands.extend(
-            flight
-                .iter()
-                .map(|&(a, b)| shade(a, b, RGBColor(255, 127, 14))),
-        );
-        bands.extend(
-            landing
-                .iter()
-                .map(|&(a, b)| shade(a, b, RGBColor(44, 160, 44))),
-        );
+        bands.extend(flight.iter().map(|&(a, b)| shade(a, b, TAB10[1])));
+        bands.extend(landing.iter().map(|&(a, b)| shade(a, b, TAB10[2])));
         chart.draw_series(bands).map_err(&de)?;
         let mut mesh = chart.configure_mesh();
         mesh.x_labels(10);
@@ -278,16 +265,7 @@ fn draw_trajectories(runs: &[Trajectory<'_>], title: &str, path: &Path) -> Resul
     lo[2] = 0.0;
     let pad = |k: usize| 0.05 * (hi[k] - lo[k]).max(0.5);
     let r = |k: usize| (lo[k] - pad(k))..(hi[k] + pad(k));
-    let palette = [
-        RGBColor(214, 39, 40),
-        RGBColor(31, 119, 180),
-        RGBColor(44, 160, 44),
-        RGBColor(148, 103, 189),
-        RGBColor(255, 127, 14),
-        RGBColor(140, 86, 75),
-        RGBColor(227, 119, 194),
-        RGBColor(23, 190, 207),
-    ];
+    let palette = [3, 0, 2, 4, 1, 5, 6, 9].map(|k| TAB10[k]);
     let root = BitMapBackend::new(path, TRAJECTORIES_SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(&de)?;
     let root = root

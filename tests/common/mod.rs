@@ -87,3 +87,25 @@ pub fn tiny_config(dir: &Path) -> PathBuf {
     std::fs::write(&p, TINY).unwrap();
     p
 }
+
+/// A PNG's width, height and pixels as RGB (alpha dropped); 8-bit RGB or RGBA only.
+#[allow(dead_code)] // not every test binary reads images
+pub fn png_rgb(p: &Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let file = std::fs::File::open(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let mut r = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap();
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).unwrap();
+    let ch = match info.color_type {
+        png::ColorType::Rgb => 3,
+        png::ColorType::Rgba => 4,
+        c => panic!("unexpected PNG colour type {c:?}"),
+    };
+    assert_eq!(info.bit_depth, png::BitDepth::Eight);
+    let rgb = buf[..info.buffer_size()]
+        .chunks(ch)
+        .map(|p| [p[0], p[1], p[2]])
+        .collect();
+    (info.width, info.height, rgb)
+}
