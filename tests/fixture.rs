@@ -11,6 +11,7 @@
 
 use cojump::config::TaskConfig;
 use cojump_core::curriculum::TaskParams;
+use cojump_core::metrics::{Ending, Outcome as Jump};
 use cojump_core::task::env::{CojumpEnv, EnvSettings};
 use cojump_native::NativeBackend;
 use serde::Deserialize;
@@ -40,6 +41,9 @@ struct Outcome {
     success: bool,
     peak: f64,
     steps: usize,
+    jump: Jump,
+    ending: Option<Ending>,
+    landing_offset: Option<[f64; 2]>,
 }
 
 /// Replays `actions` (zero actions after they run out, until the episode ends) on `settings`.
@@ -65,6 +69,9 @@ fn replay(fx: &Fixture, settings: EnvSettings, actions: &[Vec<f32>]) -> Outcome 
                 success: m.success,
                 peak: m.peak_jumper_height,
                 steps: k + 1,
+                jump: m.outcome,
+                ending: m.ending,
+                landing_offset: m.landing_offset,
             };
         }
     }
@@ -81,6 +88,40 @@ fn the_recorded_episode_still_succeeds() {
         got.steps,
         fx.actions.len(),
         "the episode ends where it ended"
+    );
+    assert_eq!(got.jump, Jump::Success);
+    assert_eq!(got.ending, Some(Ending::TimeOut), "{got:?}");
+    let [along, across] = got.landing_offset.expect("a touchdown");
+    assert!(
+        along.hypot(across) < cfg.env.success.xy_tolerance,
+        "{got:?}"
+    );
+}
+
+/// The failure breakdown on real episodes: standing still is no jump; the same jump with the
+/// platform 1.5 m farther lands short of it, and straight.
+#[test]
+fn failed_episodes_say_how_they_failed() {
+    let fx = fixture();
+    let cfg = TaskConfig::preset(&fx.config).unwrap();
+    let hit = replay(&fx, cfg.env.clone(), &fx.actions);
+    let stand = replay(&fx, cfg.env.clone(), &[]);
+    assert_eq!(stand.jump, Jump::NoJump, "{stand:?}");
+    assert_eq!(stand.landing_offset, None);
+    assert!(stand.ending.is_some());
+    let mut far = cfg.env.clone();
+    far.target_standoff += 1.5;
+    let miss = replay(&fx, far, &fx.actions);
+    assert_eq!(miss.jump, Jump::MissedShort, "{miss:?}");
+    let [hit_along, hit_across] = hit.landing_offset.unwrap();
+    let [along, across] = miss.landing_offset.unwrap();
+    // The miss comes down on the ground, the platform's height below where the hit met its
+    // top: it travels on as it falls, so it is short by less than the 1.5 m the platform moved.
+    let short_by = hit_along - along;
+    assert!((0.3..1.5).contains(&short_by), "short by {short_by} m");
+    assert!(
+        (across - hit_across).abs() < 0.2,
+        "{across} against {hit_across}"
     );
 }
 

@@ -75,6 +75,35 @@ fn co_jumps_on_the_full_task(dir: &str, h: &str) {
         rate >= 0.5,
         "{dir}: success {rate} over 16 episodes at {h} m"
     );
+    // The failures are broken down: with the success, the outcomes' shares cover every
+    // episode, and the endings' too.
+    let o = &doc["per_seed"][0]["outcomes"];
+    let share = |k: &str| o[k]["mean"].as_f64().unwrap_or_else(|| panic!("{k}: {o}"));
+    let failed: f64 = [
+        "no_jump",
+        "no_landing",
+        "missed_long",
+        "missed_short",
+        "missed_wide",
+        "landed_failed",
+    ]
+    .iter()
+    .map(|k| share(k))
+    .sum();
+    assert!(
+        (rate + failed - 1.0).abs() < 1e-9,
+        "{dir}: {rate} + {failed}"
+    );
+    let ended: f64 = [
+        "launcher_base_contact",
+        "jumper_base_contact",
+        "jumper_fallen",
+        "time_out",
+    ]
+    .iter()
+    .map(|k| share(k))
+    .sum();
+    assert!((ended - 1.0).abs() < 1e-9, "{dir}: endings {ended}");
     let p = &doc["task_params"];
     assert_eq!(p["settling_delay_min"].as_f64(), Some(1.0));
     assert_eq!(p["settling_delay_max"].as_f64(), Some(1.6));

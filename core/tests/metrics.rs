@@ -1,8 +1,8 @@
 //! Evaluation metrics: hand-built episodes with known answers, aggregates, table, JSON.
 
 use cojump_core::metrics::{
-    mean_abs_power, Aggregate, EpisodeAccumulator, EpisodeMetrics, JointState, Stat, StepInput,
-    JOINTS_PER_ROBOT,
+    mean_abs_power, Aggregate, Ending, EpisodeAccumulator, EpisodeMetrics, JointState, Outcome,
+    Stat, StepInput, JOINTS_PER_ROBOT,
 };
 
 const M: usize = JOINTS_PER_ROBOT;
@@ -23,6 +23,9 @@ fn step<'a>(
         target_xy: [1.0, 0.5],
         success: false,
         touchdown: false,
+        launch_dir: [1.0, 0.0],
+        jumper_took_off: false,
+        ending: None,
         launcher: JointState {
             tau: tau_l,
             qd: qd_l,
@@ -213,6 +216,13 @@ fn episode(success: bool, h: f64, eps: Option<f64>, p: f64) -> EpisodeMetrics {
         power_jumper: p / 10.0,
         duration: 5.0,
         steps: 250,
+        landing_offset: eps.map(|e| [e, 0.0]),
+        outcome: if success {
+            Outcome::Success
+        } else {
+            Outcome::NoJump
+        },
+        ending: Some(Ending::TimeOut),
     }
 }
 
@@ -366,4 +376,206 @@ fn metrics_serde_json() {
     let back: EpisodeMetrics =
         serde_json::from_str(&serde_json::to_string(&empty).unwrap()).unwrap();
     assert!(back.power_jumper.is_nan() && back.steps == 0);
+}
+
+/// A step at `xy` with the target at `target` and the launch direction `dir`.
+fn aimed<'a>(xy: [f64; 2], target: [f64; 2], dir: [f64; 2], z: &'a [f64]) -> StepInput<'a> {
+    let mut s = step(0.8, 0.3, xy, (z, z), (z, z), 0.02);
+    s.target_xy = target;
+    s.launch_dir = dir;
+    s
+}
+
+proptest::proptest! {
+    /// The landing offset is the first touchdown's point in the launch frame, whatever the
+    /// direction's length, and the outcome follows from it.
+    #[test]
+    fn landing_offset_is_the_touchdown_in_the_launch_frame(
+        theta in -std::f64::consts::PI..std::f64::consts::PI,
+        along in -2.0..2.0f64,
+        across in -2.0..2.0f64,
+        tx in -3.0..3.0f64,
+        ty in -3.0..3.0f64,
+        scale in 0.1..10.0f64,
+        tol in 0.05..1.0f64,
+    ) {
+        let z = [0.0; M];
+        let u = [theta.cos(), theta.sin()];
+        let p = [tx + along * u[0] - across * u[1], ty + along * u[1] + across * u[0]];
+        let dir = [scale * u[0], scale * u[1]];
+        let mut acc = EpisodeAccumulator::with_tolerance(tol);
+        acc.step(&aimed([0.0, 0.0], [tx, ty], dir, &z)).unwrap();
+        let mut takeoff = aimed([0.5, 0.0], [tx, ty], dir, &z);
+        takeoff.jumper_took_off = true;
+        acc.step(&takeoff).unwrap();
+        let mut td = aimed(p, [tx, ty], dir, &z);
+        td.touchdown = true;
+        td.jumper_took_off = true;
+        acc.step(&td).unwrap();
+        let m = acc.finish();
+        let [a, c] = m.landing_offset.unwrap();
+        proptest::prop_assert!((a - along).abs() < 1e-9 && (c - across).abs() < 1e-9);
+        proptest::prop_assert!((m.target_error.unwrap() - along.hypot(across)).abs() < 1e-9);
+        let want = if along.hypot(across) < tol {
+            Outcome::LandedFailed
+        } else if across.abs() > along.abs() {
+            Outcome::MissedWide
+        } else if along > 0.0 {
+            Outcome::MissedLong
+        } else {
+            Outcome::MissedShort
+        };
+        proptest::prop_assert_eq!(m.outcome, want);
+    }
+
+    /// Over any mix of episodes, the success rate and the failed outcomes' shares sum to 1,
+    /// and so do the endings' (over the episodes that ended); over seeds, each share is the
+    /// mean of the per-seed shares.
+    #[test]
+    fn outcome_shares_partition_the_episodes(
+        seeds in proptest::collection::vec(
+            proptest::collection::vec((0usize..7, proptest::option::of(0usize..4)), 1..40),
+            1..5,
+        ),
+    ) {
+        let mut per_seed = Vec::new();
+        for eps in &seeds {
+            let episodes: Vec<EpisodeMetrics> = eps
+                .iter()
+                .map(|&(o, e)| {
+                    let mut m = episode(o == 0, 0.2, None, 10.0);
+                    m.outcome = Outcome::ALL[o];
+                    m.ending = e.map(|k| Ending::ALL[k]);
+                    m
+                })
+                .collect();
+            let a = Aggregate::from_episodes(&episodes);
+            let r = a.outcomes;
+            let sum: f64 = a.success_rate.mean
+                + r.outcome_shares().iter().map(|(_, s)| s.mean).sum::<f64>();
+            proptest::prop_assert!((sum - 1.0).abs() < 1e-12, "outcomes sum to {}", sum);
+            let ended = eps.iter().filter(|(_, e)| e.is_some()).count();
+            if ended > 0 {
+                let sum: f64 = r.ending_shares().iter().map(|(_, s)| s.mean).sum();
+                proptest::prop_assert!((sum - 1.0).abs() < 1e-12, "endings sum to {}", sum);
+            }
+            let long = eps.iter().filter(|(o, _)| *o == 3).count() as f64 / eps.len() as f64;
+            proptest::prop_assert!((r.missed_long.mean - long).abs() < 1e-12);
+            per_seed.push(a);
+        }
+        let over = Aggregate::over_seeds(&per_seed);
+        let mean = per_seed.iter().map(|a| a.outcomes.no_jump.mean).sum::<f64>()
+            / per_seed.len() as f64;
+        proptest::prop_assert!((over.outcomes.no_jump.mean - mean).abs() < 1e-12);
+        proptest::prop_assert_eq!(over.outcomes.no_jump.n, per_seed.len());
+    }
+}
+
+#[test]
+fn outcomes_are_classified_in_order() {
+    let c = Outcome::classify;
+    // Success first, whatever the rest says; then no takeoff; then no landing.
+    assert_eq!(c(true, true, Some([3.0, 0.0]), 0.4), Outcome::Success);
+    assert_eq!(c(false, false, Some([0.0, 0.0]), 0.4), Outcome::NoJump);
+    assert_eq!(c(false, true, None, 0.4), Outcome::NoLanding);
+    assert_eq!(c(false, true, Some([0.2, 0.2]), 0.4), Outcome::LandedFailed);
+    // hypot(0.2, 0.2) = 0.28: a miss under a tighter tolerance.
+    assert_eq!(c(false, true, Some([0.2, 0.19]), 0.25), Outcome::MissedLong);
+    assert_eq!(c(false, true, Some([-0.5, 0.1]), 0.4), Outcome::MissedShort);
+    assert_eq!(c(false, true, Some([0.1, -0.6]), 0.4), Outcome::MissedWide);
+    // The tolerance is strict, as the success criterion's.
+    assert_eq!(c(false, true, Some([0.4, 0.0]), 0.4), Outcome::MissedLong);
+}
+
+#[test]
+fn the_accumulator_latches_takeoff_and_ending_and_keeps_its_tolerance() {
+    let z = [0.0; M];
+    let mut acc = EpisodeAccumulator::with_tolerance(0.1);
+    let m = acc.finish();
+    assert_eq!(
+        (m.outcome, m.ending, m.landing_offset),
+        (Outcome::NoJump, None, None)
+    );
+    let mut s = aimed([0.0, 0.0], [1.0, 0.0], [1.0, 0.0], &z);
+    s.jumper_took_off = true;
+    acc.step(&s).unwrap();
+    // Back on the board (re-armed): still a jump that took off, with no landing.
+    acc.step(&aimed([0.0, 0.0], [1.0, 0.0], [1.0, 0.0], &z))
+        .unwrap();
+    let mut last = aimed([0.0, 0.0], [1.0, 0.0], [1.0, 0.0], &z);
+    last.ending = Some(Ending::JumperBaseContact);
+    acc.step(&last).unwrap();
+    let m = acc.finish();
+    assert_eq!(m.outcome, Outcome::NoLanding);
+    assert_eq!(m.ending, Some(Ending::JumperBaseContact));
+    // A landing 0.2 m long misses at 0.1 m, also after a reset.
+    acc.reset();
+    let mut td = aimed([1.2, 0.0], [1.0, 0.0], [1.0, 0.0], &z);
+    td.jumper_took_off = true;
+    td.touchdown = true;
+    acc.step(&td).unwrap();
+    assert_eq!(acc.finish().outcome, Outcome::MissedLong);
+    assert_eq!(acc.finish().ending, None);
+    // The default tolerance is the success criterion's default.
+    let mut acc = EpisodeAccumulator::new();
+    acc.step(&td).unwrap();
+    assert_eq!(acc.finish().outcome, Outcome::LandedFailed);
+    assert_eq!(
+        cojump_core::metrics::DEFAULT_XY_TOLERANCE,
+        cojump_core::task::success::SuccessSettings::default().xy_tolerance
+    );
+    // No launch direction, no step.
+    let mut acc = EpisodeAccumulator::new();
+    assert!(acc
+        .step(&aimed([0.0; 2], [1.0, 0.0], [0.0, 0.0], &z))
+        .is_err());
+    assert_eq!(acc.steps(), 0);
+}
+
+#[test]
+fn the_outcome_line_names_the_failures() {
+    let mut eps = vec![episode(true, 0.2, Some(0.1), 10.0); 3];
+    let mut miss = episode(false, 0.2, Some(0.9), 10.0);
+    miss.outcome = Outcome::MissedLong;
+    miss.ending = Some(Ending::JumperFallen);
+    eps.push(miss);
+    let line = Aggregate::from_episodes(&eps).outcome_line();
+    assert!(line.contains("success 75.0 %"), "{line}");
+    assert!(line.contains("missed long 25.0 %"), "{line}");
+    assert!(!line.contains("missed short"), "{line}");
+    assert!(
+        line.contains("endings: J fell 25.0 %, time-out 75.0 %"),
+        "{line}"
+    );
+}
+
+#[test]
+fn a_fall_before_any_touchdown_is_where_the_jump_came_down() {
+    let z = [0.0; M];
+    let mut acc = EpisodeAccumulator::new();
+    let mut s = aimed([0.5, 0.0], [1.2, 0.0], [1.0, 0.0], &z);
+    s.jumper_took_off = true;
+    acc.step(&s).unwrap();
+    let mut fell = aimed([0.6, 0.1], [1.2, 0.0], [1.0, 0.0], &z);
+    fell.jumper_took_off = true;
+    fell.ending = Some(Ending::JumperFallen);
+    acc.step(&fell).unwrap();
+    let m = acc.finish();
+    let [a, c] = m.landing_offset.unwrap();
+    assert!(
+        (a + 0.6).abs() < 1e-12 && (c - 0.1).abs() < 1e-12,
+        "{a} {c}"
+    );
+    assert_eq!(m.outcome, Outcome::MissedShort);
+    assert_eq!(m.target_error, None, "ε_xy stays the touchdown's");
+    // A touchdown before the fall keeps the touchdown's point.
+    acc.reset();
+    let mut td = aimed([1.3, 0.0], [1.2, 0.0], [1.0, 0.0], &z);
+    td.jumper_took_off = true;
+    td.touchdown = true;
+    acc.step(&td).unwrap();
+    acc.step(&fell).unwrap();
+    let m = acc.finish();
+    assert!((m.landing_offset.unwrap()[0] - 0.1).abs() < 1e-12);
+    assert_eq!(m.outcome, Outcome::LandedFailed);
 }

@@ -1051,6 +1051,7 @@ pub fn eval_report(
     if !as_json {
         println!("{}", Aggregate::table_header());
         println!("{}", over.table_row(row, params.target_height_max));
+        println!("{}", over.outcome_line());
     }
     doc
 }

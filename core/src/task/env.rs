@@ -73,7 +73,7 @@ use crate::data::Data;
 use crate::error::CoreError;
 use crate::kinematics::forward_kinematics;
 use crate::legs::{LegMap, LEGS};
-use crate::metrics::{EpisodeAccumulator, EpisodeMetrics, JointState, StepInput};
+use crate::metrics::{Ending, EpisodeAccumulator, EpisodeMetrics, JointState, StepInput};
 use crate::model::Model;
 use crate::randomization::{
     push_due, sample, ActionDelay, EpisodeRng, EpisodeSample, RandomizationSettings,
@@ -642,6 +642,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
         env_index: u64,
     ) -> Result<Self, EnvError> {
         settings.validate()?;
+        let xy_tolerance = settings.success.xy_tolerance;
         let max_lag = settings.randomization.actuator_lag.max.max(0.0);
         let launcher = Agent::new(
             "launcher",
@@ -694,7 +695,7 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             success: false,
             pitch: PitchAccumulator::new(),
             jumper_prev_quat: [0.0, 0.0, 0.0, 1.0],
-            metrics: EpisodeAccumulator::new(),
+            metrics: EpisodeAccumulator::with_tolerance(xy_tolerance),
             term_sums: [RewardTerms::default(); 2],
             state: [0.0; STATE_DIM],
         })
@@ -1208,6 +1209,22 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             self.agents[r].qd_prev = rd[r].qd;
         }
 
+        let terminated = term.terminated();
+        let truncated = term.truncated();
+        let done = terminated || truncated;
+        let limit = self.settings.success.base_force_limit;
+        let ending = done.then(|| {
+            if self.agents[LAUNCHER].base_force_max > limit {
+                Ending::LauncherBaseContact
+            } else if self.agents[JUMPER].base_force_max > limit {
+                Ending::JumperBaseContact
+            } else if term.jumper_fallen {
+                Ending::JumperFallen
+            } else {
+                Ending::TimeOut
+            }
+        });
+        let (dir_y, dir_x) = crate::math::sin_cos(self.target_yaw);
         self.metrics.step(&StepInput {
             jumper_height: j.position[2],
             launcher_height: rd[LAUNCHER].position[2],
@@ -1216,6 +1233,9 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             success: self.success,
             // A re-armed hop on the board is not the touchdown ε_xy is measured at.
             touchdown: touchdown && !on_board,
+            launch_dir: [dir_x, dir_y],
+            jumper_took_off: took_off,
+            ending,
             launcher: JointState {
                 tau: &rd[LAUNCHER].tau,
                 qd: &rd[LAUNCHER].qd,
@@ -1227,9 +1247,6 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             dt: policy_dt,
         })?;
 
-        let terminated = term.terminated();
-        let truncated = term.truncated();
-        let done = terminated || truncated;
         if done {
             self.running = false;
         }
