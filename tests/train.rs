@@ -74,6 +74,53 @@ fn train_resume_eval_export() {
         "batch steps continue across the resume"
     );
 
+    // The outcome columns close each row; on a row with episodes they and the success rate
+    // share out the episodes.
+    let header: Vec<String> = rows[0].split(',').map(String::from).collect();
+    let outcome_cols = header.iter().filter(|h| h.starts_with("outcome_")).count();
+    assert_eq!(outcome_cols, 6, "{header:?}");
+    assert_eq!(header.last().map(String::as_str), Some("landing_across"));
+    for r in &rows[1..] {
+        let f: Vec<&str> = r.split(',').collect();
+        let col = |name: &str| f[header.iter().position(|h| h == name).unwrap()];
+        if let Ok(rate) = col("success_rate").parse::<f64>() {
+            let sum: f64 = header
+                .iter()
+                .zip(&f)
+                .filter(|(h, _)| h.starts_with("outcome_"))
+                .map(|(_, v)| v.parse::<f64>().unwrap())
+                .sum();
+            assert!((rate + sum - 1.0).abs() < 1e-9, "{r}");
+        }
+    }
+    // A log of an older build, which wrote no outcome columns: resumed, it gets today's header
+    // and its rows empty outcome fields; the new rows fill them.
+    let strip = |line: &str| -> String {
+        let f: Vec<&str> = line.split(',').collect();
+        f[..f.len() - 8].join(",")
+    };
+    let older: String = rows.iter().map(|r| strip(r) + "\n").collect();
+    std::fs::write(run.join("train.csv"), older).unwrap();
+    let (code, _, err) = cojump(&[
+        "train",
+        "--resume",
+        run_s,
+        "--iterations",
+        "5",
+        "--threads",
+        "1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let upgraded = csv_rows(&run.join("train.csv"));
+    assert_eq!(upgraded.len(), 6, "{upgraded:?}");
+    assert_eq!(upgraded[0], rows[0], "today's header");
+    for (k, r) in upgraded.iter().enumerate().skip(1) {
+        assert_eq!(r.split(',').count(), header.len(), "{r}");
+        if k <= 4 {
+            assert_eq!(r, &(strip(&rows[k]) + ",,,,,,,,"), "older row {k}");
+        }
+    }
+
     // Evaluate and export.
     let v = common::eval_small(&["--checkpoint", run_s]);
     assert_eq!(v["seeds"], 2);

@@ -206,16 +206,34 @@ fn csv_header() -> String {
     // iteration column, equal to the first, is `trainer_iteration` here.
     h.push_str("trainer_");
     h.push_str(&cojump_trainers::IterStats::csv_header(2));
+    h.push_str(OUTCOME_COLUMNS);
     h
 }
 
-/// The headers `cojump train` wrote before every column name was unique: the same columns,
-/// `iteration` and `episodes` repeated (a resumed run gets today's header).
-fn is_older_csv_header(header: &str) -> bool {
-    header
-        == csv_header()
-            .replace(",trainer_iteration,", ",iteration,")
+/// The last columns of `train.csv`: the share of the iteration's episodes of each failed
+/// outcome (`metrics::Outcome`; the success's is `success_rate`) and the mean landing offset
+/// along / across the launch direction, m. Logs of older builds end before them.
+const OUTCOME_COLUMNS: &str = ",outcome_no_jump,outcome_no_landing,outcome_missed_long,\
+outcome_missed_short,outcome_missed_wide,outcome_landed_failed,landing_along,landing_across";
+
+/// An older build's `train.csv` header: how many trailing columns it lacks (a resumed run gets
+/// today's header, its older rows empty fields for the new columns); `None` for today's header
+/// and for one no build wrote. Older builds wrote no outcome columns, and before every column
+/// name was unique, `iteration` and `episodes` twice.
+fn older_csv_header(header: &str) -> Option<usize> {
+    let now = csv_header();
+    let repeated = |h: &str| {
+        h.replace(",trainer_iteration,", ",iteration,")
             .replace(",rollout_episodes,", ",episodes,")
+    };
+    let before_outcomes = &now[..now.len() - OUTCOME_COLUMNS.len()];
+    if header == repeated(&now) {
+        Some(0)
+    } else if header == before_outcomes || header == repeated(before_outcomes) {
+        Some(OUTCOME_COLUMNS.matches(',').count())
+    } else {
+        None
+    }
 }
 
 fn fmt_opt(x: f64) -> String {
@@ -246,21 +264,24 @@ fn truncate_csv(path: &Path, iteration: u64) -> Result<(), CliError> {
     };
     let mut lines = text.lines();
     let mut kept = String::with_capacity(text.len());
-    let mut renamed = false;
+    let mut missing = 0;
     if let Some(header) = lines.next() {
-        if is_older_csv_header(header) {
-            kept.push_str(&csv_header());
-            renamed = true;
-        } else {
-            kept.push_str(header);
+        match older_csv_header(header) {
+            Some(n) => {
+                kept.push_str(&csv_header());
+                missing = n;
+            }
+            None => kept.push_str(header),
         }
         kept.push('\n');
     }
+    let renamed = kept.lines().next() != text.lines().next();
     let mut dropped = 0usize;
     for line in lines {
         let it = line.split(',').next().and_then(|f| f.parse::<u64>().ok());
         if it.is_some_and(|it| it <= iteration) {
             kept.push_str(line);
+            kept.push_str(&",".repeat(missing));
             kept.push('\n');
         } else {
             dropped += 1;
@@ -442,6 +463,20 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         }
         row.push(',');
         row.push_str(&st.csv_row());
+        let o = &agg.outcomes;
+        for x in [
+            o.no_jump,
+            o.no_landing,
+            o.missed_long,
+            o.missed_short,
+            o.missed_wide,
+            o.landed_failed,
+            agg.landing_along,
+            agg.landing_across,
+        ] {
+            row.push(',');
+            row.push_str(&fmt_opt(x.mean));
+        }
         append_line(&csv, &row)?;
         if st.iteration % 10 == 0 {
             // A plot failure is only a warning: training goes on.
