@@ -371,6 +371,31 @@ fn metrics_serde_json() {
     assert_eq!(back.target_error.n, 0);
     assert_eq!(back.power_launcher, none.power_launcher);
 
+    // The outcome is written by its name; a record of an older build, without the outcome
+    // fields, reads with none (no jump, no ending, no offset).
+    for o in Outcome::ALL {
+        assert_eq!(
+            serde_json::to_string(&o).unwrap(),
+            format!("\"{}\"", o.name())
+        );
+    }
+    let mut v: serde_json::Value = serde_json::to_value(eps[0]).unwrap();
+    assert_eq!(v["outcome"], "success");
+    for k in ["outcome", "ending", "landing_offset"] {
+        v.as_object_mut().unwrap().remove(k);
+    }
+    let older: EpisodeMetrics = serde_json::from_value(v).unwrap();
+    assert_eq!(
+        (older.outcome, older.ending, older.landing_offset),
+        (Outcome::NoJump, None, None)
+    );
+    let mut v: serde_json::Value = serde_json::to_value(a).unwrap();
+    for k in ["outcomes", "landing_along", "landing_across"] {
+        v.as_object_mut().unwrap().remove(k);
+    }
+    let older: Aggregate = serde_json::from_value(v).unwrap();
+    assert_eq!(older.outcomes.missed_long.n, 0);
+
     // An empty episode (no steps) round-trips too.
     let empty = EpisodeAccumulator::new().finish();
     let back: EpisodeMetrics =

@@ -10,7 +10,16 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from . import _native
-from ._native import ACTION_DIM, DEFAULT_PRESET, METRICS, OBS_DIM, REWARD_TERMS, STATE_DIM, EnvError
+from ._native import (
+    ACTION_DIM,
+    DEFAULT_PRESET,
+    METRICS,
+    OBS_DIM,
+    OUTCOMES,
+    REWARD_TERMS,
+    STATE_DIM,
+    EnvError,
+)
 
 _AGENTS = ("launcher", "jumper")
 
@@ -31,7 +40,10 @@ class CojumpParallelEnv(ParallelEnv):
     * ``infos[agent]`` holds ``"reward_terms"`` (this step's 29 weighted terms, summing to
       the reward) and ``"success"``; on the last step also ``"metrics"`` (the paper's:
       success, mean / peak height difference, ``target_error`` (``None`` without touchdown),
-      peak jumper height, power per robot, duration, steps) and ``"episode_reward_terms"``.
+      peak jumper height, power per robot, duration, steps; and how the jump went:
+      ``outcome``, one of :data:`cojump.OUTCOMES`, and the landing offset ``landing_along`` /
+      ``landing_across`` along and across the launch direction, m, ``None`` without a
+      landing) and ``"episode_reward_terms"``.
     * ``seed``: episode ``k`` after ``reset(seed=s)`` is a function of ``(s, k)``; without a
       seed the env draws one from the OS once.
     * ``stage="curriculum"`` advances the curricula with this env's own counters, as in
@@ -110,8 +122,10 @@ class CojumpParallelEnv(ParallelEnv):
             m: dict[str, Any] = {name: float(metrics[i, 0]) for i, name in enumerate(METRICS)}
             m["success"] = m["success"] == 1.0
             m["steps"] = int(m["steps"])
-            if np.isnan(m["target_error"]):
-                m["target_error"] = None
+            m["outcome"] = OUTCOMES[int(m["outcome"])]
+            for k in ("target_error", "landing_along", "landing_across"):
+                if np.isnan(m[k]):
+                    m[k] = None
             for k, a in enumerate(_AGENTS):
                 infos[a]["metrics"] = dict(m)
                 infos[a]["episode_reward_terms"] = _terms(final_terms[0, k])

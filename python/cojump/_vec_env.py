@@ -40,7 +40,10 @@ class VecEnv(VectorEnv):
     * ``"final_info"``: a dict of ``[n]`` arrays, the paper's metrics
       (:data:`cojump.METRICS`: ``success``, ``mean_height_diff``, ``peak_height_diff``,
       ``target_error`` (NaN without touchdown), ``peak_jumper_height``, ``power_launcher``,
-      ``power_jumper``, ``duration``, ``steps``) and ``"reward_terms"`` ``[n, 2, 29]`` (the
+      ``power_jumper``, ``duration``, ``steps``, ``outcome`` (an index into
+      :data:`cojump.OUTCOMES`), ``landing_along``, ``landing_across`` (the landing offset
+      along and across the launch direction, m; NaN without a landing)) and
+      ``"reward_terms"`` ``[n, 2, 29]`` (the
       episode's per-term sums), NaN for other envs;
     * masks ``"_final_obs"``, ``"_final_state"``, ``"_final_info"`` (``[n]`` bool: which envs
       finished), gymnasium's vector-info convention. Unlike gymnasium's ``SyncVectorEnv``

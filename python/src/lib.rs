@@ -16,7 +16,7 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 use cojump::cli::rollout::{stage_params, Stage};
 use cojump::config::{TaskConfig, PRESETS};
 use cojump::core::curriculum::{TaskParams, TrainingStats};
-use cojump::core::metrics::EpisodeMetrics;
+use cojump::core::metrics::{EpisodeMetrics, Outcome};
 use cojump::core::policy::{MlpPolicy, Policy as _};
 use cojump::core::task::observation::{ACTION_DIM, OBS_DIM, STATE_DIM};
 use cojump::core::task::reward::{RewardTerms, N_TERMS};
@@ -93,7 +93,7 @@ fn staged(mut cfg: TaskConfig, stage: &str) -> PyResult<TaskConfig> {
 }
 
 /// The metrics' names, in the order of the arrays [`VecEnv::step`] returns.
-const METRICS: [&str; 9] = [
+const METRICS: [&str; 12] = [
     "success",
     "mean_height_diff",
     "peak_height_diff",
@@ -103,9 +103,13 @@ const METRICS: [&str; 9] = [
     "power_jumper",
     "duration",
     "steps",
+    "outcome",
+    "landing_along",
+    "landing_across",
 ];
 
 fn metric(m: &EpisodeMetrics, k: usize) -> f64 {
+    let offset = |i: usize| m.landing_offset.map_or(f64::NAN, |o| o[i]);
     match k {
         0 => f64::from(u8::from(m.success)),
         1 => m.mean_height_diff,
@@ -115,7 +119,13 @@ fn metric(m: &EpisodeMetrics, k: usize) -> f64 {
         5 => m.power_launcher,
         6 => m.power_jumper,
         7 => m.duration,
-        _ => m.steps as f64,
+        8 => m.steps as f64,
+        9 => Outcome::ALL
+            .iter()
+            .position(|&o| o == m.outcome)
+            .map_or(f64::NAN, |i| i as f64),
+        10 => offset(0),
+        _ => offset(1),
     }
 }
 
@@ -652,6 +662,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ACTION_DIM", ACTION_DIM)?;
     m.add("REWARD_TERMS", RewardTerms::NAMES.to_vec())?;
     m.add("METRICS", METRICS.to_vec())?;
+    // The `outcome` metric is an index into it.
+    m.add("OUTCOMES", Outcome::ALL.map(Outcome::name).to_vec())?;
     m.add("PRESETS", PRESETS.map(|p| p.0).to_vec())?;
     m.add("DEFAULT_PRESET", cojump::config::DEFAULT_PRESET.to_string())?;
     Ok(())

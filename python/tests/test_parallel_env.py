@@ -50,6 +50,12 @@ def test_episode_state_rewards_and_metrics():
     assert set(m) == set(cojump.METRICS)
     assert m["steps"] >= 1 and m["duration"] == pytest.approx(m["steps"] * 0.02)
     assert m["target_error"] is None or m["target_error"] >= 0.0
+    # Random flailing does not succeed: the outcome names how the jump failed.
+    assert m["outcome"] in cojump.OUTCOMES and m["outcome"] != "success"
+    assert (m["landing_along"] is None) == (m["landing_across"] is None)
+    if m["target_error"] is not None:
+        assert m["landing_along"] is not None
+        assert np.hypot(m["landing_along"], m["landing_across"]) == pytest.approx(m["target_error"])
     assert infos["launcher"]["metrics"] == m
     assert set(infos["launcher"]["episode_reward_terms"]) == set(cojump.REWARD_TERMS)
     with pytest.raises(cojump.EnvError, match="call reset"):

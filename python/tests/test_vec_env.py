@@ -75,6 +75,8 @@ def test_same_step_autoreset_reports_the_finished_episode():
                     # The returned obs is the new episode's first, the final one the last.
                     assert not np.array_equal(info["final_obs"][i], obs[i])
                     assert np.isfinite(fi["duration"][i]) and fi["steps"][i] >= 1
+                    o = fi["outcome"][i]
+                    assert o == int(o) and 0 <= o < len(cojump.OUTCOMES)
                     assert np.isfinite(fi["reward_terms"][i]).all()
                     np.testing.assert_array_equal(
                         info["final_state"][i, :52], info["final_obs"][i, 0]

@@ -160,6 +160,20 @@ impl Outcome {
         }
     }
 
+    /// The snake_case name (`missed_long`, …), as serde writes it and as
+    /// [`OutcomeRates`] names its fields.
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Success => "success",
+            Outcome::NoJump => "no_jump",
+            Outcome::NoLanding => "no_landing",
+            Outcome::MissedLong => "missed_long",
+            Outcome::MissedShort => "missed_short",
+            Outcome::MissedWide => "missed_wide",
+            Outcome::LandedFailed => "landed_failed",
+        }
+    }
+
     /// A short label (`missed long`, …).
     pub fn label(self) -> &'static str {
         match self {
