@@ -26,6 +26,7 @@ fn step<'a>(
         launch_dir: [1.0, 0.0],
         jumper_took_off: false,
         ending: None,
+        jumper_came_down: false,
         launcher: JointState {
             tau: tau_l,
             qd: qd_l,
@@ -584,6 +585,7 @@ fn a_fall_before_any_touchdown_is_where_the_jump_came_down() {
     let mut fell = aimed([0.6, 0.1], [1.2, 0.0], [1.0, 0.0], &z);
     fell.jumper_took_off = true;
     fell.ending = Some(Ending::JumperFallen);
+    fell.jumper_came_down = true;
     acc.step(&fell).unwrap();
     let m = acc.finish();
     let [a, c] = m.landing_offset.unwrap();
@@ -603,4 +605,12 @@ fn a_fall_before_any_touchdown_is_where_the_jump_came_down() {
     let m = acc.finish();
     assert!((m.landing_offset.unwrap()[0] - 0.1).abs() < 1e-12);
     assert_eq!(m.outcome, Outcome::LandedFailed);
+    // An ending that is not a coming-down (a trunk hit on the board, say) gives no point.
+    acc.reset();
+    acc.step(&s).unwrap();
+    let mut hit = aimed([0.0, 0.0], [1.2, 0.0], [1.0, 0.0], &z);
+    hit.ending = Some(Ending::JumperBaseContact);
+    acc.step(&hit).unwrap();
+    let m = acc.finish();
+    assert_eq!((m.landing_offset, m.outcome), (None, Outcome::NoLanding));
 }

@@ -1236,6 +1236,9 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             launch_dir: [dir_x, dir_y],
             jumper_took_off: took_off,
             ending,
+            jumper_came_down: done
+                && !over_board
+                && (term.jumper_fallen || self.agents[JUMPER].base_force_max > limit),
             launcher: JointState {
                 tau: &rd[LAUNCHER].tau,
                 qd: &rd[LAUNCHER].qd,

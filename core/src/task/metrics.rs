@@ -28,9 +28,10 @@
 //!   episode ended ([`Ending`]). A policy's failures are read from these, not guessed.
 //! - **Landing offset** ([`EpisodeMetrics::landing_offset`]): the first touchdown's
 //!   `p_J,xy − p_target,xy` in the launch frame — along the direction from Robot L to the
-//!   target (positive: long) and across it (positive: to the left); where Robot J fell, for a
-//!   fall that ended the episode before any touchdown (a jump that comes down on the ground
-//!   beside the platform is below the fallen height before its feet report the contact).
+//!   target (positive: long) and across it (positive: to the left); where Robot J went down,
+//!   for a fall or a trunk contact away from the board that ended the episode before any
+//!   touchdown (a jump that comes down on the ground beside the platform is below the fallen
+//!   height before its feet report the contact; one that lands on its trunk reports none).
 //!
 //! Standard deviations are population deviations (divide by n, numpy's default); [`Stat`]
 //! keeps `n` so [`Stat::sample_std`] gives the n − 1 version.
@@ -73,6 +74,9 @@ pub struct StepInput<'a> {
     pub jumper_took_off: bool,
     /// How the episode ended, on its last step; `None` before.
     pub ending: Option<Ending>,
+    /// The episode ends this step with Robot J down away from Robot L's board — fallen, or on
+    /// its trunk — where it came down if no touchdown came first.
+    pub jumper_came_down: bool,
     /// Robot L's joints.
     pub launcher: JointState<'a>,
     /// Robot J's joints.
@@ -252,7 +256,8 @@ pub struct EpisodeMetrics {
     pub steps: u64,
     /// The first off-board touchdown's offset from the target, `[along, across]` the launch
     /// direction, m (along > 0: long; across > 0: to the left) — or, for an episode that
-    /// ended with Robot J fallen before any touchdown, where it fell; `None` otherwise.
+    /// ended with Robot J down away from the board (fallen, or on its trunk) before any
+    /// touchdown, where it went down; `None` otherwise.
     /// (`target_error`, the paper's ε_xy, stays the touchdown's only.)
     #[cfg_attr(feature = "serde", serde(default))]
     pub landing_offset: Option<[f64; 2]>,
@@ -393,8 +398,9 @@ impl EpisodeAccumulator {
             self.landing_offset = Some(offset);
         }
         // A jumper that falls to the ground beside the platform can be below the fallen
-        // height before its feet report a touchdown: where it fell is where it came down.
-        if s.ending == Some(Ending::JumperFallen) && self.landing_offset.is_none() {
+        // height before its feet report a touchdown, one that lands on its trunk has none:
+        // where it went down is where it came down.
+        if s.jumper_came_down && self.landing_offset.is_none() {
             self.landing_offset = Some(offset);
         }
         self.energy_launcher += mean_abs_power(s.launcher.tau, s.launcher.qd) * s.dt;
