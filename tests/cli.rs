@@ -328,7 +328,7 @@ fn task_describes_sizes_layouts_terms_curricula_and_randomization() {
     }
     let cfg = cojump::config::TaskConfig::preset("js01-go2-finetune").unwrap();
     let terms = v["rewards"]["terms"].as_array().unwrap();
-    assert_eq!(terms.len(), 29);
+    assert_eq!(terms.len(), cojump::core::task::reward::N_TERMS);
     let wl = cfg.env.reward.launcher.to_array();
     let wj = cfg.env.reward.jumper.to_array();
     for (i, t) in terms.iter().enumerate() {
@@ -385,7 +385,7 @@ fn rollout_is_the_same_at_any_thread_count_and_reports_every_term() {
     assert_eq!(one["episodes"], 3);
     assert_eq!(one["per_episode"].as_array().unwrap().len(), 3);
     let terms = one["reward_terms_mean_episode_sum"].as_object().unwrap();
-    assert_eq!(terms.len(), 29);
+    assert_eq!(terms.len(), cojump::core::task::reward::N_TERMS);
     // Random actions are penalised by the action-rate term of both robots.
     for robot in ["launcher", "jumper"] {
         assert!(

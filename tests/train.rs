@@ -93,11 +93,20 @@ fn train_resume_eval_export() {
             assert!((rate + sum - 1.0).abs() < 1e-9, "{r}");
         }
     }
-    // A log of an older build, which wrote no outcome columns: resumed, it gets today's header
-    // and its rows empty outcome fields; the new rows fill them.
+    // A log of an older build, which wrote no outcome columns and no `landing_height` term:
+    // resumed, it gets today's header and its rows empty fields there, every other field
+    // under its own name; the new rows fill them.
+    let added = |h: &str| {
+        h.starts_with("outcome_") || h.starts_with("landing_") || h.ends_with("_landing_height")
+    };
+    assert_eq!(header.iter().filter(|h| added(h)).count(), 10, "{header:?}");
     let strip = |line: &str| -> String {
-        let f: Vec<&str> = line.split(',').collect();
-        f[..f.len() - 8].join(",")
+        line.split(',')
+            .zip(&header)
+            .filter(|(_, h)| !added(h))
+            .map(|(f, _)| f)
+            .collect::<Vec<_>>()
+            .join(",")
     };
     let older: String = rows.iter().map(|r| strip(r) + "\n").collect();
     std::fs::write(run.join("train.csv"), older).unwrap();
@@ -117,7 +126,12 @@ fn train_resume_eval_export() {
     for (k, r) in upgraded.iter().enumerate().skip(1) {
         assert_eq!(r.split(',').count(), header.len(), "{r}");
         if k <= 4 {
-            assert_eq!(r, &(strip(&rows[k]) + ",,,,,,,,"), "older row {k}");
+            let want: Vec<&str> = rows[k]
+                .split(',')
+                .zip(&header)
+                .map(|(f, h)| if added(h) { "" } else { f })
+                .collect();
+            assert_eq!(r, &want.join(","), "older row {k}");
         }
     }
 

@@ -301,7 +301,8 @@ fn paper_weights_match_the_table_and_the_default_departs_only_where_documented()
     );
     let table_l = [
         -6.0, -6.0, -2.5e-7, -1.0e-4, -2.5e-6, -0.5, -0.1, -0.1, -0.5, -0.2, -0.2, -0.8, -0.8,
-        -0.8, -5.0, 0.0, 8.0, 10.0, 2.0, -2.0, 3.0, 2.0, -0.1, 2.0, 6.0, -2.0, 40.0, -2.0, -2.0,
+        -0.8, -5.0, 0.0, 8.0, 10.0, 2.0, -2.0, 3.0, 2.0, -0.1, 2.0, 0.0, 6.0, -2.0, 40.0, -2.0,
+        -2.0,
     ];
     let mut table_j = table_l;
     table_j[Term::JointTorque as usize] = -2.5e-5;
@@ -454,6 +455,36 @@ fn task_terms_on_and_off() {
     assert_eq!(weighted(&c, &w, Term::PostLanding), 2.0);
     c.phase = Phase::Initial;
     assert_eq!(weighted(&c, &w, Term::PostLanding), 0.0);
+
+    // Landing height: off in the table's column; with a weight, paid in Landing only, whole
+    // above the success height, a long tail below it, next to nothing on the ground.
+    let mut lw = w;
+    assert_eq!(lw.landing_height, 0.0);
+    lw.landing_height = 4.0;
+    let mut c = base;
+    c.success_height = 1.0;
+    c.base_height = 1.1;
+    assert_eq!(weighted(&c, &lw, Term::LandingHeight), 0.0);
+    c.phase = Phase::Landing;
+    assert_eq!(weighted(&c, &w, Term::LandingHeight), 0.0);
+    assert_eq!(weighted(&c, &lw, Term::LandingHeight), 4.0);
+    c.base_height = 0.8; // one margin below
+    assert!(close(
+        weighted(&c, &lw, Term::LandingHeight),
+        4.0 * 0.1,
+        1e-12
+    ));
+    let crouched = {
+        c.base_height = 0.93;
+        weighted(&c, &lw, Term::LandingHeight)
+    };
+    c.base_height = 0.3; // beside the platform
+    let ground = weighted(&c, &lw, Term::LandingHeight);
+    assert!(0.4 < crouched && crouched < 4.0, "{crouched}");
+    assert!(0.0 < ground && ground < 0.05, "{ground}");
+    c.phase = Phase::Flight;
+    c.base_height = 1.1;
+    assert_eq!(weighted(&c, &lw, Term::LandingHeight), 0.0);
 
     // Flight tracking terms: only in flight.
     let mut c = base;

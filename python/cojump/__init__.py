@@ -1,7 +1,8 @@
 """cojump: two quadrupeds learning to jump together, from Python.
 
-The physics, the Co-jump task (observations, the paper's 29 reward terms, phases, success,
-domain randomisation, metrics) and the curricula run in Rust; this package exposes them as
+The physics, the Co-jump task (observations, the paper's 29 reward terms and one opt-in term,
+phases, success, domain randomisation, metrics) and the curricula run in Rust; this package
+exposes them as
 
 * :func:`parallel_env` — a PettingZoo ``ParallelEnv`` with agents ``"launcher"`` (Robot L)
   and ``"jumper"`` (Robot J), one episode at a time;

@@ -216,24 +216,40 @@ fn csv_header() -> String {
 const OUTCOME_COLUMNS: &str = ",outcome_no_jump,outcome_no_landing,outcome_missed_long,\
 outcome_missed_short,outcome_missed_wide,outcome_landed_failed,landing_along,landing_across";
 
-/// An older build's `train.csv` header: how many trailing columns it lacks (a resumed run gets
-/// today's header, its older rows empty fields for the new columns); `None` for today's header
-/// and for one no build wrote. Older builds wrote no outcome columns, and before every column
-/// name was unique, `iteration` and `episodes` twice.
-fn older_csv_header(header: &str) -> Option<usize> {
+/// How an older build's `train.csv` rows map onto today's columns: for each of today's
+/// columns, the older column it is read from (`None`: empty). `None` for today's header, and
+/// for one that has a column today's lacks (not a log cojump wrote; left as it is). Older
+/// builds lacked the outcome columns and reward terms added since (`landing_height`), and
+/// before every column name was unique, wrote `iteration` and `episodes` twice (the second:
+/// `trainer_iteration`, `rollout_episodes`).
+fn older_csv_layout(header: &str) -> Option<Vec<Option<usize>>> {
     let now = csv_header();
-    let repeated = |h: &str| {
-        h.replace(",trainer_iteration,", ",iteration,")
-            .replace(",rollout_episodes,", ",episodes,")
-    };
-    let before_outcomes = &now[..now.len() - OUTCOME_COLUMNS.len()];
-    if header == repeated(&now) {
-        Some(0)
-    } else if header == before_outcomes || header == repeated(before_outcomes) {
-        Some(OUTCOME_COLUMNS.matches(',').count())
-    } else {
-        None
+    if header == now {
+        return None;
     }
+    let mut seen = std::collections::HashSet::new();
+    let older: Vec<String> = header
+        .split(',')
+        .map(|h| {
+            let name = match h {
+                "iteration" if seen.contains(h) => "trainer_iteration",
+                "episodes" if seen.contains(h) => "rollout_episodes",
+                _ => h,
+            };
+            seen.insert(h);
+            name.to_string()
+        })
+        .collect();
+    let today: Vec<&str> = now.split(',').collect();
+    if older.iter().any(|h| !today.contains(&h.as_str())) {
+        return None;
+    }
+    Some(
+        today
+            .iter()
+            .map(|t| older.iter().position(|h| h == t))
+            .collect(),
+    )
 }
 
 fn fmt_opt(x: f64) -> String {
@@ -255,7 +271,8 @@ fn append_line(path: &Path, line: &str) -> Result<(), CliError> {
 }
 
 /// Drops the rows of iterations after `iteration` (a run killed between checkpoints logged
-/// them; the resume runs them again), so the log has one row per iteration.
+/// them; the resume runs them again), so the log has one row per iteration; an older build's
+/// log gets today's header, its rows laid out by column name (empty where it had no column).
 fn truncate_csv(path: &Path, iteration: u64) -> Result<(), CliError> {
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
@@ -264,24 +281,33 @@ fn truncate_csv(path: &Path, iteration: u64) -> Result<(), CliError> {
     };
     let mut lines = text.lines();
     let mut kept = String::with_capacity(text.len());
-    let mut missing = 0;
+    let csv_header_owned = csv_header();
+    let mut layout = None;
     if let Some(header) = lines.next() {
-        match older_csv_header(header) {
-            Some(n) => {
-                kept.push_str(&csv_header());
-                missing = n;
-            }
-            None => kept.push_str(header),
-        }
+        layout = older_csv_layout(header);
+        kept.push_str(if layout.is_some() {
+            csv_header_owned.as_str()
+        } else {
+            header
+        });
         kept.push('\n');
     }
-    let renamed = kept.lines().next() != text.lines().next();
+    let renamed = layout.is_some();
     let mut dropped = 0usize;
     for line in lines {
         let it = line.split(',').next().and_then(|f| f.parse::<u64>().ok());
         if it.is_some_and(|it| it <= iteration) {
-            kept.push_str(line);
-            kept.push_str(&",".repeat(missing));
+            match &layout {
+                Some(map) => {
+                    let f: Vec<&str> = line.split(',').collect();
+                    let row: Vec<&str> = map
+                        .iter()
+                        .map(|k| k.and_then(|k| f.get(k).copied()).unwrap_or(""))
+                        .collect();
+                    kept.push_str(&row.join(","));
+                }
+                None => kept.push_str(line),
+            }
             kept.push('\n');
         } else {
             dropped += 1;

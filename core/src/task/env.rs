@@ -1178,6 +1178,10 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
                 phase: a.phase.phase(),
                 base_height: d.position[2],
                 height_command: a.command.height,
+                success_height: self
+                    .settings
+                    .success
+                    .success_height(self.target.top_height()),
                 initial_height: a.initial_height,
                 initial_height_ready: a.initial_height_ready,
                 v_xy: d.v_xy,

@@ -17,7 +17,7 @@ use crate::task::phase::{Phase, CONTACT_FORCE_THRESHOLD};
 use crate::task::tolerance::{tolerance, Sigmoid};
 
 /// Number of reward terms.
-pub const N_TERMS: usize = 29;
+pub const N_TERMS: usize = 30;
 
 /// The reward terms, in [`RewardTerms::NAMES`] order. Each doc gives the table's equation and
 /// any choice made.
@@ -84,6 +84,12 @@ pub enum Term {
     AsymmetricContact,
     /// `1(landing) · 1(success)` (success latched).
     PostLanding,
+    /// `f_tol(h_base − h_success, [0, ∞], 0.2, 0.1) · 1(landing)`, `h_success` the success
+    /// height (the platform's top + `height_margin`). Not in the paper's table (weight 0 there):
+    /// the success asks Robot J to rise above `h_success` within the judging window after its
+    /// touchdown, and nothing else pays for standing up from a crouched landing — this gives
+    /// that step of the task a gradient (the long tail is ~0 for a landing on the ground).
+    LandingHeight,
     /// `f_tol(h^J − h^L, [0.6, ∞], 0.3, 0.2)`, base heights. The text says "during aerial
     /// phases", the table has no phase indicator: by default it is paid once Robot J has left
     /// its Initial phase ([`RewardOptions::height_difference_after_takeoff`]), else every step.
@@ -119,9 +125,9 @@ pub enum Group {
 /// The terms of each group, as index ranges into [`RewardTerms::values`].
 pub const REGU_TERMS: Range<usize> = 0..16;
 /// Task terms.
-pub const TASK_TERMS: Range<usize> = 16..24;
+pub const TASK_TERMS: Range<usize> = 16..25;
 /// Cooperation terms.
-pub const COOP_TERMS: Range<usize> = 24..N_TERMS;
+pub const COOP_TERMS: Range<usize> = 25..N_TERMS;
 
 impl Term {
     /// The group of term index `i`.
@@ -175,6 +181,9 @@ pub struct RewardWeights {
     pub squat: f64,
     pub asymmetric_contact: f64,
     pub post_landing: f64,
+    /// Not in the paper's table; absent from a file, 0 (files written before it existed).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub landing_height: f64,
     pub height_difference: f64,
     pub jumper_pitch: f64,
     pub success: f64,
@@ -211,6 +220,7 @@ impl RewardWeights {
             squat: 2.0,
             asymmetric_contact: -0.1,
             post_landing: 2.0,
+            landing_height: 0.0,
             height_difference: 6.0,
             jumper_pitch: -2.0,
             success: 40.0,
@@ -256,6 +266,7 @@ impl RewardWeights {
             self.squat,
             self.asymmetric_contact,
             self.post_landing,
+            self.landing_height,
             self.height_difference,
             self.jumper_pitch,
             self.success,
@@ -464,6 +475,8 @@ pub struct StepContext {
     pub base_height: f64,
     /// Reference base height `h*_base` (the command's), m.
     pub height_command: f64,
+    /// The success height: the target platform's top + the success's `height_margin`, m.
+    pub success_height: f64,
     /// The squat's reference height `h_initial`, m (see [`Term::Squat`]).
     pub initial_height: f64,
     /// Whether `initial_height` has been taken (the squat pays nothing before).
@@ -531,6 +544,7 @@ impl RewardTerms {
         "squat",
         "asymmetric_contact",
         "post_landing",
+        "landing_height",
         "height_difference",
         "jumper_pitch",
         "success",
@@ -651,6 +665,7 @@ pub fn raw_terms(ctx: &StepContext, opt: &RewardOptions) -> [f64; N_TERMS] {
         },
         ind(contact[0] != contact[1] || contact[2] != contact[3]),
         ind(landing && c.success),
+        ftol(c.base_height - c.success_height, 0.0, inf, 0.2, 0.1) * ind(landing),
         ftol(c.jumper_height - c.launcher_height, 0.6, inf, 0.3, 0.2) * ind(hd_active),
         ind(c.jumper_pitch < -opt.pitch_deadband || c.jumper_pitch > FRAC_PI_4),
         ind(success_paid),
