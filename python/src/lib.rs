@@ -299,7 +299,8 @@ impl VecEnv {
     /// One step of every env with `actions` (`[n, 2, 12]` C-contiguous float32). Returns
     /// `(obs, state, rewards [n, 2], terminated, truncated, success, terms [n, 2, 30], final)`
     /// where `final` is `None` when no episode ended, else `(done [n], final_obs, final_state,
-    /// metrics [9, n], final_terms [n, 2, 30])`, rows of envs that did not finish zero / NaN.
+    /// metrics [len(METRICS), n], final_terms [n, 2, 30])`, rows of envs that did not finish
+    /// zero / NaN.
     fn step<'py>(
         &mut self,
         py: Python<'py>,
