@@ -1,8 +1,10 @@
 //! Training curves: `train.csv` (written by `cojump train`) drawn as a PNG.
 //!
-//! Four panels share the x axis (samples): mean reward per step of both robots, success rate
-//! and peak jumper height, the gravity curriculum and its stage count, and the policy std and
-//! KL of both agents. Text is drawn with a bundled DejaVu Sans (`assets/`), so no system font
+//! Five panels share the x axis (samples): mean reward per step of both robots, success rate
+//! and peak jumper height, the gravity curriculum and its stage count, the policy std and KL of
+//! both agents, and how the episodes failed (the outcome shares and the landing offset along
+//! the jump, episode-weighted over a trailing window; a log without those columns leaves the
+//! panel empty). Text is drawn with a bundled DejaVu Sans (`assets/`), so no system font
 //! libraries are needed. Empty or non-finite CSV fields are skipped.
 
 use std::path::Path;
@@ -16,7 +18,7 @@ use crate::cli::CliError;
 pub mod compare;
 
 /// Width and height of the PNG, pixels.
-pub const PLOT_SIZE: (u32, u32) = (1200, 900);
+pub const PLOT_SIZE: (u32, u32) = (1200, 1100);
 
 /// matplotlib's `tab10` colours (blue, orange, green, red, purple, brown, pink, grey, olive,
 /// cyan), the one palette of every plot.
@@ -51,6 +53,24 @@ const COLUMNS: [&str; 11] = [
     "agent1_kl",
 ];
 
+/// The outcome columns of the last panel (logs written before them lack them), the episode
+/// count that weights them, and the panel's labels.
+const OUTCOMES: [(&str, &str); 6] = [
+    ("outcome_missed_short", "missed short"),
+    ("outcome_missed_long", "missed long"),
+    ("outcome_missed_wide", "missed wide"),
+    ("outcome_landed_failed", "on target, failed"),
+    ("outcome_no_landing", "no landing"),
+    ("outcome_no_jump", "no jump"),
+];
+
+/// A CSV column's values, `None` where the header lacks it.
+type Column = Option<Vec<f64>>;
+
+/// Iterations in the outcome panel's trailing window (one iteration finishes ~20–60 episodes;
+/// the panel's caption names it).
+const OUTCOME_WINDOW: usize = 50;
+
 fn register() -> Result<(), CliError> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
@@ -61,9 +81,29 @@ fn register() -> Result<(), CliError> {
     .map_err(CliError)
 }
 
-/// The CSV's needed columns, one `Vec` per entry of [`COLUMNS`]; NaN marks an empty field.
-fn read_columns(csv: &Path) -> Result<Vec<Vec<f64>>, CliError> {
-    read_named_columns(csv, &COLUMNS)
+/// The CSV's needed columns, one `Vec` per entry of [`COLUMNS`] (NaN marks an empty field),
+/// and the outcome panel's optional ones: `rollout_episodes`, `landing_along`, then
+/// [`OUTCOMES`]' (`None` where the log lacks one).
+fn read_columns(csv: &Path) -> Result<(Vec<Vec<f64>>, Vec<Column>), CliError> {
+    let text =
+        std::fs::read_to_string(csv).map_err(|e| CliError(format!("{}: {e}", csv.display())))?;
+    let names: Vec<&str> = COLUMNS
+        .iter()
+        .copied()
+        .chain(["rollout_episodes", "landing_along"])
+        .chain(OUTCOMES.iter().map(|o| o.0))
+        .collect();
+    let mut cols = parse_columns(&text, &names, csv)?;
+    let optional = cols.split_off(COLUMNS.len());
+    let cols = cols
+        .into_iter()
+        .zip(COLUMNS)
+        .map(|(c, name)| {
+            c.ok_or_else(|| CliError(format!("{}: missing column `{name}`", csv.display())))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    enough_rows(&cols[0], csv)?;
+    Ok((cols, optional))
 }
 
 /// The CSV's columns named `columns` (the first must be `samples`), one `Vec` each; NaN marks
@@ -72,6 +112,32 @@ fn read_columns(csv: &Path) -> Result<Vec<Vec<f64>>, CliError> {
 pub(crate) fn read_named_columns(csv: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>, CliError> {
     let text =
         std::fs::read_to_string(csv).map_err(|e| CliError(format!("{}: {e}", csv.display())))?;
+    let cols = parse_columns(&text, columns, csv)?
+        .into_iter()
+        .zip(columns)
+        .map(|(c, name)| {
+            c.ok_or_else(|| CliError(format!("{}: missing column `{name}`", csv.display())))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    enough_rows(&cols[0], csv)?;
+    Ok(cols)
+}
+
+/// At least 2 rows with a finite `samples`, or an error naming the file.
+fn enough_rows(samples: &[f64], csv: &Path) -> Result<(), CliError> {
+    let rows = samples.iter().filter(|x| x.is_finite()).count();
+    if rows < 2 {
+        return Err(CliError(format!(
+            "{}: {rows} data row(s) with `samples`; a plot needs at least 2",
+            csv.display()
+        )));
+    }
+    Ok(())
+}
+
+/// `text`'s columns named `columns`, `None` for one the header lacks; NaN marks an empty
+/// field. Only an empty file is an error.
+fn parse_columns(text: &str, columns: &[&str], csv: &Path) -> Result<Vec<Column>, CliError> {
     let mut lines = text.lines().filter(|l| !l.trim().is_empty());
     let header: Vec<&str> = lines
         .next()
@@ -80,34 +146,54 @@ pub(crate) fn read_named_columns(csv: &Path, columns: &[&str]) -> Result<Vec<Vec
         .map(str::trim)
         .collect();
     // The first column of a name wins (older `train.csv` files repeat `iteration`).
-    let idx = columns
+    let idx: Vec<Option<usize>> = columns
         .iter()
-        .map(|c| {
-            header
-                .iter()
-                .position(|h| h == c)
-                .ok_or_else(|| CliError(format!("{}: missing column `{c}`", csv.display())))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut cols = vec![Vec::new(); columns.len()];
+        .map(|c| header.iter().position(|h| h == c))
+        .collect();
+    let mut cols: Vec<Column> = idx.iter().map(|i| i.map(|_| Vec::new())).collect();
     for line in lines {
         let fields: Vec<&str> = line.split(',').collect();
-        for (col, &i) in cols.iter_mut().zip(&idx) {
-            let v = fields
-                .get(i)
-                .and_then(|f| f.trim().parse::<f64>().ok())
-                .unwrap_or(f64::NAN);
-            col.push(v);
+        for (col, i) in cols.iter_mut().zip(&idx) {
+            if let (Some(col), Some(i)) = (col, i) {
+                let v = fields
+                    .get(*i)
+                    .and_then(|f| f.trim().parse::<f64>().ok())
+                    .unwrap_or(f64::NAN);
+                col.push(v);
+            }
         }
     }
-    let rows = cols[0].iter().filter(|x| x.is_finite()).count();
-    if rows < 2 {
-        return Err(CliError(format!(
-            "{}: {rows} data row(s) with `samples`; a plot needs at least 2",
-            csv.display()
-        )));
-    }
     Ok(cols)
+}
+
+/// Weighted trailing means: entry `i` is Σ w·y / Σ w over the rows `i + 1 − window ..= i`
+/// whose `w` is finite and positive and `y` finite, NaN where no row qualifies. With `w` the
+/// iteration's finished episodes and `y` a share of them, it is the share of the window's
+/// episodes.
+fn windowed_mean(y: &[f64], w: &[f64], window: usize) -> Vec<f64> {
+    let term = |k: usize| match (y[k], w[k]) {
+        (y, w) if y.is_finite() && w.is_finite() && w > 0.0 => (w * y, w),
+        _ => (0.0, 0.0),
+    };
+    let (mut num, mut den) = (0.0, 0.0);
+    (0..y.len().min(w.len()))
+        .map(|i| {
+            let (a, b) = term(i);
+            num += a;
+            den += b;
+            if i >= window {
+                let (a, b) = term(i - window);
+                num -= a;
+                den -= b;
+            }
+            // Round-off of the running sums must not leave a window without rows non-empty.
+            if den > 1e-9 {
+                num / den
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
 }
 
 /// `(x, y)` points where both are finite, `y` scaled by `scale`.
@@ -197,15 +283,15 @@ pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
         .map_err(draw_err(png))
 }
 
-/// Reads `csv` (a `cojump train` log) and writes a training-curve PNG to `png` (1200×900, 4
-/// panels over samples: mean reward per step, success rate & peak jumper height, gravity &
-/// curriculum stages, policy std & KL).
+/// Reads `csv` (a `cojump train` log) and writes a training-curve PNG to `png` ([`PLOT_SIZE`],
+/// 5 panels over samples: mean reward per step, success rate & peak jumper height, gravity &
+/// curriculum stages, policy std & KL, the failed episodes' outcomes & landing offset).
 ///
 /// The PNG is rendered to a temporary file in the same folder and renamed, so a reader never
 /// sees a half-written image. A missing file, a missing column or fewer than 2 data rows is an
 /// error naming the problem.
 pub fn plot_training_csv(csv: &Path, png: &Path) -> Result<(), CliError> {
-    let cols = read_columns(csv)?;
+    let (cols, optional) = read_columns(csv)?;
     let x = &cols[0];
     let title = format!(
         "cojump training: {}",
@@ -215,7 +301,7 @@ pub fn plot_training_csv(csv: &Path, png: &Path) -> Result<(), CliError> {
             .unwrap_or_else(|| csv.display().to_string())
     );
 
-    write_png_atomic(png, |tmp| render(x, &cols, &title, tmp))
+    write_png_atomic(png, |tmp| render(x, &cols, &optional, &title, tmp))
 }
 
 /// Runs `draw` on a temporary `.png` path next to `png`, then renames it to `png` (removing
@@ -237,8 +323,14 @@ pub(crate) fn write_png_atomic(
     crate::cli::sim::produce_atomic(png, draw)
 }
 
-/// Draws the four panels into `path`.
-fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), CliError> {
+/// Draws the five panels into `path`.
+fn render(
+    x: &[f64],
+    cols: &[Vec<f64>],
+    optional: &[Column],
+    title: &str,
+    path: &Path,
+) -> Result<(), CliError> {
     let de = draw_err(path);
     let (x0, x1) = x
         .iter()
@@ -254,9 +346,9 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
     let root = root
         .titled(title, ("sans-serif", 26).into_font())
         .map_err(&de)?;
-    let panels = root.split_evenly((4, 1));
+    let panels = root.split_evenly((5, 1));
 
-    let [launcher, orange, green, jumper, purple, brown, ..] = TAB10;
+    let [launcher, orange, green, jumper, purple, brown, pink, grey, olive, cyan] = TAB10;
     type Series = (Vec<(f64, f64)>, &'static str, RGBColor);
     // (caption, left y label, left series, right y label, right series)
     type Panel = (
@@ -266,7 +358,33 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
         &'static str,
         Vec<Series>,
     );
-    let panels_spec: [Panel; 4] = [
+    // Outcome shares of the window's episodes (%), and the landing offset along the jump.
+    let (episodes, along, shares) = (&optional[0], &optional[1], &optional[2..]);
+    let windowed =
+        |y: &[f64], w: &[f64], scale: f64| points(x, &windowed_mean(y, w, OUTCOME_WINDOW), scale);
+    let mut outcome_series: Vec<Series> = Vec::new();
+    let mut offset_series: Vec<Series> = Vec::new();
+    if let Some(w) = episodes {
+        let colours = [jumper, orange, pink, purple, grey, olive];
+        for ((col, (_, label)), colour) in shares.iter().zip(OUTCOMES).zip(colours) {
+            if let Some(y) = col {
+                outcome_series.push((windowed(y, w, 100.0), label, colour));
+            }
+        }
+        if let Some(y) = along {
+            offset_series.push((
+                windowed(y, w, 1.0),
+                "landing offset along, m (> 0: long; right axis)",
+                cyan,
+            ));
+        }
+    }
+    let outcome_caption = if outcome_series.is_empty() {
+        "how episodes failed (this log has no outcome columns)"
+    } else {
+        "how episodes failed (share of the episodes of the last 50 iterations)"
+    };
+    let panels_spec: [Panel; 5] = [
         (
             "mean reward per step",
             "reward / step",
@@ -312,18 +430,25 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
                 ),
             ],
         ),
+        (
+            outcome_caption,
+            "episodes (%)",
+            outcome_series,
+            "landing offset (m)",
+            offset_series,
+        ),
     ];
 
     for (i, (area, (caption, ylabel, prim, ylabel2, sec))) in
         panels.iter().zip(panels_spec).enumerate()
     {
-        let last = i == 3;
+        let last = i == panels.len() - 1;
         let pr: Vec<&[(f64, f64)]> = prim.iter().map(|s| s.0.as_slice()).collect();
         let sr: Vec<&[(f64, f64)]> = sec.iter().map(|s| s.0.as_slice()).collect();
         let yr = if i == 1 {
             0.0..105.0
         } else {
-            y_range(&pr, i == 2)
+            y_range(&pr, i == 2 || last)
         };
         let yr2 = y_range(&sr, true);
         let mut chart = ChartBuilder::on(area)
@@ -358,8 +483,11 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
                 });
         }
         for (pts, name, colour) in sec {
-            // Right-axis series: thin and lighter than the left-axis ones.
-            let style = colour.mix(if i == 3 { 0.55 } else { 1.0 }).stroke_width(1);
+            // Right-axis series: thin and lighter than the left-axis ones, but for the landing
+            // offset, the outcome panel's one line of its kind.
+            let style = colour
+                .mix(if i == 3 { 0.55 } else { 1.0 })
+                .stroke_width(if last { 2 } else { 1 });
             chart
                 .draw_secondary_series(LineSeries::new(pts, style))
                 .map_err(&de)?
@@ -370,4 +498,31 @@ fn render(x: &[f64], cols: &[Vec<f64>], title: &str, path: &Path) -> Result<(), 
     }
     root.present().map_err(&de)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::windowed_mean;
+
+    #[test]
+    fn windowed_mean_is_the_share_of_the_window_s_episodes() {
+        // Shares 0.5 of 10 episodes, 0 of 30, 1.0 of 10: the window of two rows ending at row 1
+        // holds 5 of 40 episodes; the one ending at row 2, 10 of 40.
+        let y = [0.5, 0.0, 1.0, f64::NAN, 0.2];
+        let w = [10.0, 30.0, 10.0, 0.0, 5.0];
+        let m = windowed_mean(&y, &w, 2);
+        assert_eq!(m[0], 0.5);
+        assert!((m[1] - 5.0 / 40.0).abs() < 1e-12);
+        assert!((m[2] - 10.0 / 40.0).abs() < 1e-12);
+        // A row without episodes adds nothing; the window ending at row 3 holds row 2 alone.
+        assert!((m[3] - 1.0).abs() < 1e-12);
+        assert!((m[4] - 0.2).abs() < 1e-12);
+        // No row with episodes in the window: no value.
+        let m = windowed_mean(&[0.3, f64::NAN, f64::NAN], &[4.0, 0.0, f64::NAN], 1);
+        assert_eq!(m[0], 0.3);
+        assert!(m[1].is_nan() && m[2].is_nan());
+        // A window longer than the log is the running share.
+        let m = windowed_mean(&[1.0, 0.0, 0.0], &[1.0, 1.0, 2.0], 100);
+        assert!((m[2] - 0.25).abs() < 1e-12);
+    }
 }

@@ -1,5 +1,6 @@
-//! `cojump::plot::plot_training_csv`: a synthetic `train.csv` becomes a 1200×900 PNG; a CSV
-//! without the needed columns is refused with the column's name.
+//! `cojump::plot::plot_training_csv`: a synthetic `train.csv` becomes a 1200×1100 PNG whose
+//! last panel draws the outcome columns where the log has them; a CSV without the needed
+//! columns is refused with the column's name.
 #![cfg(feature = "native")]
 
 use std::path::PathBuf;
@@ -65,7 +66,7 @@ fn renders_png_of_the_right_size() {
     let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
     let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
     assert_eq!((w, h), PLOT_SIZE);
-    assert_eq!(PLOT_SIZE, (1200, 900));
+    assert_eq!(PLOT_SIZE, (1200, 1100));
     // Redrawing replaces the file; no temporary file is left behind.
     plot_training_csv(&csv, &png).unwrap();
     let names: Vec<_> = std::fs::read_dir(&dir)
@@ -73,6 +74,64 @@ fn renders_png_of_the_right_size() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     assert_eq!(names.len(), 2, "{names:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The RGB pixels of a decoded PNG, row-major, and its width.
+fn pixels(png: &std::path::Path) -> (Vec<u8>, usize) {
+    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(png).unwrap()));
+    let mut r = dec.read_info().unwrap();
+    let mut buf = vec![0; r.output_buffer_size()];
+    let info = r.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    buf.truncate(info.buffer_size());
+    (buf, info.width as usize)
+}
+
+/// Pixels of exactly `rgb` in the bottom panel (the last fifth of the image).
+fn bottom_panel_count(png: &std::path::Path, rgb: [u8; 3]) -> usize {
+    let (px, w) = pixels(png);
+    let rows = px.len() / (3 * w);
+    px[3 * w * (rows * 4 / 5)..]
+        .chunks_exact(3)
+        .filter(|p| *p == rgb)
+        .count()
+}
+
+#[test]
+fn the_last_panel_draws_the_outcomes_where_the_log_has_them() {
+    let dir = tmp_dir("outcomes");
+    let plain = synthetic_csv();
+    let mut with = String::new();
+    for (i, line) in plain.lines().enumerate() {
+        with.push_str(line);
+        with.push_str(&if i == 0 {
+            ",rollout_episodes,landing_along,outcome_missed_short,outcome_missed_long,\
+             outcome_missed_wide,outcome_landed_failed,outcome_no_landing,outcome_no_jump\n"
+                .to_string()
+        } else {
+            let t = i as f64;
+            format!(
+                ",{},{},{},0.05,0.02,0.1,0.03,0\n",
+                20 + i % 3,
+                -0.3 + 0.005 * t,
+                0.4 - 0.008 * t
+            )
+        });
+    }
+    let (a, b) = (dir.join("plain.csv"), dir.join("with.csv"));
+    std::fs::write(&a, plain).unwrap();
+    std::fs::write(&b, with).unwrap();
+    let (pa, pb) = (dir.join("plain.png"), dir.join("with.png"));
+    plot_training_csv(&a, &pa).unwrap();
+    plot_training_csv(&b, &pb).unwrap();
+    // "missed short" is drawn in tab10 red, the landing offset in tab10 cyan; neither colour is
+    // in the bottom panel of a log without the columns.
+    let (red, cyan) = ([214, 39, 40], [23, 190, 207]);
+    assert_eq!(bottom_panel_count(&pa, red), 0);
+    assert_eq!(bottom_panel_count(&pa, cyan), 0);
+    assert!(bottom_panel_count(&pb, red) > 200, "missed short drawn");
+    assert!(bottom_panel_count(&pb, cyan) > 200, "landing offset drawn");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
