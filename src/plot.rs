@@ -53,8 +53,8 @@ const COLUMNS: [&str; 11] = [
     "agent1_kl",
 ];
 
-/// The outcome columns of the last panel (logs written before them lack them), the episode
-/// count that weights them, and the panel's labels.
+/// The outcome columns of the last panel (logs written before them lack them) and their
+/// labels; `rollout_episodes` weights them.
 const OUTCOMES: [(&str, &str); 6] = [
     ("outcome_missed_short", "missed short"),
     ("outcome_missed_long", "missed long"),
@@ -67,8 +67,7 @@ const OUTCOMES: [(&str, &str); 6] = [
 /// A CSV column's values, `None` where the header lacks it.
 type Column = Option<Vec<f64>>;
 
-/// Iterations in the outcome panel's trailing window (one iteration finishes ~20–60 episodes;
-/// the panel's caption names it).
+/// Iterations in the outcome panel's trailing window (one iteration finishes ~20–60 episodes).
 const OUTCOME_WINDOW: usize = 50;
 
 fn register() -> Result<(), CliError> {
@@ -95,15 +94,7 @@ fn read_columns(csv: &Path) -> Result<(Vec<Vec<f64>>, Vec<Column>), CliError> {
         .collect();
     let mut cols = parse_columns(&text, &names, csv)?;
     let optional = cols.split_off(COLUMNS.len());
-    let cols = cols
-        .into_iter()
-        .zip(COLUMNS)
-        .map(|(c, name)| {
-            c.ok_or_else(|| CliError(format!("{}: missing column `{name}`", csv.display())))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    enough_rows(&cols[0], csv)?;
-    Ok((cols, optional))
+    Ok((required(cols, &COLUMNS, csv)?, optional))
 }
 
 /// The CSV's columns named `columns` (the first must be `samples`), one `Vec` each; NaN marks
@@ -112,27 +103,27 @@ fn read_columns(csv: &Path) -> Result<(Vec<Vec<f64>>, Vec<Column>), CliError> {
 pub(crate) fn read_named_columns(csv: &Path, columns: &[&str]) -> Result<Vec<Vec<f64>>, CliError> {
     let text =
         std::fs::read_to_string(csv).map_err(|e| CliError(format!("{}: {e}", csv.display())))?;
-    let cols = parse_columns(&text, columns, csv)?
+    required(parse_columns(&text, columns, csv)?, columns, csv)
+}
+
+/// `cols` (named `names`, the first `samples`) all present and at least 2 rows with a finite
+/// `samples`, or an error naming the file and the first missing column.
+fn required(cols: Vec<Column>, names: &[&str], csv: &Path) -> Result<Vec<Vec<f64>>, CliError> {
+    let cols = cols
         .into_iter()
-        .zip(columns)
+        .zip(names)
         .map(|(c, name)| {
             c.ok_or_else(|| CliError(format!("{}: missing column `{name}`", csv.display())))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    enough_rows(&cols[0], csv)?;
-    Ok(cols)
-}
-
-/// At least 2 rows with a finite `samples`, or an error naming the file.
-fn enough_rows(samples: &[f64], csv: &Path) -> Result<(), CliError> {
-    let rows = samples.iter().filter(|x| x.is_finite()).count();
+    let rows = cols[0].iter().filter(|x| x.is_finite()).count();
     if rows < 2 {
         return Err(CliError(format!(
             "{}: {rows} data row(s) with `samples`; a plot needs at least 2",
             csv.display()
         )));
     }
-    Ok(())
+    Ok(cols)
 }
 
 /// `text`'s columns named `columns`, `None` for one the header lacks; NaN marks an empty
@@ -351,13 +342,7 @@ fn render(
     let [launcher, orange, green, jumper, purple, brown, pink, grey, olive, cyan] = TAB10;
     type Series = (Vec<(f64, f64)>, &'static str, RGBColor);
     // (caption, left y label, left series, right y label, right series)
-    type Panel = (
-        &'static str,
-        &'static str,
-        Vec<Series>,
-        &'static str,
-        Vec<Series>,
-    );
+    type Panel = (String, &'static str, Vec<Series>, &'static str, Vec<Series>);
     // Outcome shares of the window's episodes (%), and the landing offset along the jump.
     let (episodes, along, shares) = (&optional[0], &optional[1], &optional[2..]);
     let windowed =
@@ -380,13 +365,15 @@ fn render(
         }
     }
     let outcome_caption = if outcome_series.is_empty() {
-        "how episodes failed (this log has no outcome columns)"
+        "how episodes failed (this log has no outcome columns)".to_string()
     } else {
-        "how episodes failed (share of the episodes of the last 50 iterations)"
+        format!(
+            "how episodes failed (share of the episodes of the last {OUTCOME_WINDOW} iterations)"
+        )
     };
     let panels_spec: [Panel; 5] = [
         (
-            "mean reward per step",
+            "mean reward per step".to_string(),
             "reward / step",
             vec![
                 (points(x, &cols[1], 1.0), "launcher (agent0)", launcher),
@@ -396,21 +383,21 @@ fn render(
             vec![],
         ),
         (
-            "success rate and peak jumper height",
+            "success rate and peak jumper height".to_string(),
             "success rate (%)",
             vec![(points(x, &cols[3], 100.0), "success rate (%)", green)],
             "peak jumper height (m)",
             vec![(points(x, &cols[4], 1.0), "peak jumper height (m)", purple)],
         ),
         (
-            "curriculum",
+            "curriculum".to_string(),
             "gravity (m/s²)",
             vec![(points(x, &cols[5], 1.0), "gravity (m/s²)", orange)],
             "curriculum stages",
             vec![(points(x, &cols[6], 1.0), "curriculum stages", brown)],
         ),
         (
-            "policy std and KL",
+            "policy std and KL".to_string(),
             "policy std",
             vec![
                 (points(x, &cols[7], 1.0), "std launcher", launcher),
