@@ -335,6 +335,17 @@ fn task_describes_sizes_layouts_terms_curricula_and_randomization() {
         assert_eq!(t["launcher"].as_f64().unwrap(), wl[i], "{t}");
         assert_eq!(t["jumper"].as_f64().unwrap(), wj[i], "{t}");
     }
+    // The reading of the ambiguous terms is listed with the weights.
+    let opt = &v["rewards"]["options"];
+    assert_eq!(opt["squat_reference"], "settled");
+    assert_eq!(
+        opt["vel_xy_band"].as_f64(),
+        Some(cfg.env.reward.options.vel_xy_band)
+    );
+    assert_eq!(
+        opt["pitch_deadband"].as_f64(),
+        Some(cfg.env.reward.options.pitch_deadband)
+    );
     assert_eq!(v["robots"]["launcher"], "js01");
     assert_eq!(v["action"]["launcher"]["kp"], 200.0);
     assert_eq!(v["curriculum"]["final_params"]["target_height_max"], 1.6);

@@ -238,7 +238,7 @@ struct Case {
 #[test]
 fn bad_configs_are_refused_with_the_key_path_and_reason() {
     let cases: Cases = toml::from_str(include_str!("fixtures/bad-configs.toml")).unwrap();
-    assert_eq!(cases.case.len(), 15);
+    assert_eq!(cases.case.len(), 16);
     for Case { text, key, reason } in &cases.case {
         let msg = refused(text);
         assert!(

@@ -692,6 +692,50 @@ fn success_is_latched_by_default_and_one_shot_in_the_table_reading() {
 }
 
 #[test]
+fn the_velocity_band_sets_where_the_aim_pays_in_full() {
+    let table = RewardOptions::default();
+    assert_eq!(table.vel_xy_band, 0.2, "the default is the table's band");
+    let tight = RewardOptions {
+        vel_xy_band: 0.0,
+        ..table
+    };
+    let mut c = StepContext {
+        phase: Phase::Flight,
+        v_xy_command: [1.8, 0.0],
+        ..StepContext::default()
+    };
+    let w = RewardWeights::jumper().vel_xy_tracking;
+    let at = |c: &StepContext, o: &RewardOptions| read_as(c, o, Term::VelXyTracking) / w;
+    // On the command both pay in full.
+    c.v_xy = [1.8, 0.0];
+    assert!((at(&c, &table) - 1.0).abs() < 1e-12 && (at(&c, &tight) - 1.0).abs() < 1e-12);
+    // 0.15 m/s slow: inside the table's band, a quarter of the margin outside the tight one.
+    c.v_xy = [1.65, 0.0];
+    assert!((at(&c, &table) - 1.0).abs() < 1e-12);
+    assert!(at(&c, &tight) < 0.95);
+    // The long tail at the margin is the table's value 0.2 (a distance of 0.5 past the band).
+    c.v_xy = [1.3, 0.0];
+    assert!((at(&c, &tight) - 0.2).abs() < 1e-9, "{}", at(&c, &tight));
+    // Both fall monotonically with the error, the tight one below the table's.
+    let mut last = (2.0, 2.0);
+    for k in 0..40 {
+        c.v_xy = [1.8 - 0.05 * k as f64, 0.0];
+        let now = (at(&c, &table), at(&c, &tight));
+        assert!(now.0 <= last.0 && now.1 <= last.1 && now.1 <= now.0 + 1e-12);
+        last = now;
+    }
+    for bad in [-0.1, f64::NAN, f64::INFINITY] {
+        let e = RewardOptions {
+            vel_xy_band: bad,
+            ..table
+        }
+        .validate()
+        .unwrap_err();
+        assert!(e.to_string().contains("vel_xy_band"), "{e}");
+    }
+}
+
+#[test]
 fn a_rearmed_tracker_judges_the_next_jump() {
     let mut t = PhaseTracker::new();
     let (on, off) = ([true; 4], [false; 4]);

@@ -144,7 +144,11 @@ pub fn describe(cfg: &TaskConfig) -> Result<Value, CliError> {
             "launcher": to_json(&cfg.env.launcher),
             "jumper": to_json(&cfg.env.jumper),
         },
-        "rewards": { "terms": terms, "alpha": to_json(&cfg.env.reward.alpha) },
+        "rewards": {
+            "terms": terms,
+            "alpha": to_json(&cfg.env.reward.alpha),
+            "options": to_json(&cfg.env.reward.options),
+        },
         "success": to_json(&cfg.env.success),
         "curriculum": {
             "sequential": cfg.curriculum.sequential,

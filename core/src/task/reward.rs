@@ -63,7 +63,7 @@ pub enum Term {
     HeightTracking,
     /// `f_tol(‖v_xy − v*_xy‖, [−∞, 0.2], 0.5, 0.2) · 1(flight)`: the tolerance is taken on the
     /// *norm* of the world-frame velocity error (a signed vector error has no order; the bound
-    /// `[−∞, 0.2]` reads as "within 0.2 m/s").
+    /// `[−∞, 0.2]` reads as "within 0.2 m/s"; [`RewardOptions::vel_xy_band`] sets the 0.2).
     VelXyTracking,
     /// `f_tol(|ω_yaw − ω*_yaw|, [−∞, 0.1], 0.2, 0.2) · 1(flight)`: on the *absolute* error,
     /// for the same reason (a signed error would reward turning the wrong way at any rate).
@@ -309,6 +309,9 @@ impl Alpha {
     }
 }
 
+/// The table's band of `vel_xy_tracking`, `[−∞, 0.2]` m/s.
+pub const VEL_XY_BAND_TABLE: f64 = 0.2;
+
 /// Where `h_initial` of the squat term is taken.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -340,6 +343,12 @@ pub struct RewardOptions {
     pub height_difference_after_takeoff: bool,
     /// Pay `success` on every step while the success is latched (default true), not once.
     pub success_latched: bool,
+    /// The band of `vel_xy_tracking`, m/s: the velocity error within which it pays in full
+    /// (the table's `[−∞, 0.2]`; its 0.5 m/s margin stays). Default 0.2, the table's. At 0.2 a
+    /// take-off 0.3 m/s slow still earns 86 % of the term, so a landing 0.2–0.3 m short
+    /// costs little of it; a narrower band makes the aim's gradient steeper where the
+    /// 0.4 m success radius is decided.
+    pub vel_xy_band: f64,
 }
 
 impl Default for RewardOptions {
@@ -349,6 +358,7 @@ impl Default for RewardOptions {
             pitch_deadband: 0.05,
             height_difference_after_takeoff: true,
             success_latched: true,
+            vel_xy_band: VEL_XY_BAND_TABLE,
         }
     }
 }
@@ -362,14 +372,21 @@ impl RewardOptions {
             pitch_deadband: 0.0,
             height_difference_after_takeoff: false,
             success_latched: false,
+            vel_xy_band: VEL_XY_BAND_TABLE,
         }
     }
 
-    /// Finite, non-negative dead-band.
+    /// Finite, non-negative dead-band and velocity band.
     pub fn validate(&self) -> Result<(), crate::error::CoreError> {
         if !(self.pitch_deadband.is_finite() && self.pitch_deadband >= 0.0) {
             return Err(crate::error::CoreError::invalid(
                 "env.reward.options.pitch_deadband",
+                "must be finite and ≥ 0",
+            ));
+        }
+        if !(self.vel_xy_band.is_finite() && self.vel_xy_band >= 0.0) {
+            return Err(crate::error::CoreError::invalid(
+                "env.reward.options.vel_xy_band",
                 "must be finite and ≥ 0",
             ));
         }
@@ -648,7 +665,7 @@ pub fn raw_terms(ctx: &StepContext, opt: &RewardOptions) -> [f64; N_TERMS] {
         g_xy,
         g_xy * ind(c.success),
         ftol(c.base_height - c.height_command, 0.0, inf, 0.2, 0.2) * flight,
-        ftol(dv_norm, -inf, 0.2, 0.5, 0.2) * flight,
+        ftol(dv_norm, -inf, opt.vel_xy_band, 0.5, 0.2) * flight,
         ftol(
             libm::fabs(c.yaw_rate - c.yaw_rate_command),
             -inf,
