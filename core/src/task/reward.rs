@@ -612,8 +612,9 @@ fn part_deviation(q: &[f64; 12], q0: &[f64; 12], part: usize) -> f64 {
         .sum()
 }
 
-/// The long-tail `f_tol`; the arguments are the table's constants, always valid (NaN would
-/// only flag a bug, and the step counts NaN rewards as warnings).
+/// The long-tail `f_tol`; the arguments are the table's constants or options that
+/// [`RewardOptions::validate`] has checked, always valid (NaN would only flag a bug, and the step
+/// counts NaN rewards as warnings).
 fn ftol(x: f64, lower: f64, upper: f64, margin: f64, value: f64) -> f64 {
     tolerance(x, lower, upper, margin, value, Sigmoid::LongTail).unwrap_or(f64::NAN)
 }
