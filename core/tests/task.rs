@@ -12,7 +12,7 @@ use cojump_core::task::observation::{
 };
 use cojump_core::task::phase::{feet_in_contact, Phase, PhaseEvent, PhaseTracker};
 use cojump_core::task::reward::{
-    compute, raw_terms, Alpha, RewardOptions, RewardSettings, RewardTerms, RewardWeights,
+    compute, raw_terms, Alpha, Group, RewardOptions, RewardSettings, RewardTerms, RewardWeights,
     SquatReference, StepContext, Term, N_TERMS,
 };
 use cojump_core::task::success::{
@@ -302,7 +302,7 @@ fn paper_weights_match_the_table_and_the_default_departs_only_where_documented()
     let table_l = [
         -6.0, -6.0, -2.5e-7, -1.0e-4, -2.5e-6, -0.5, -0.1, -0.1, -0.5, -0.2, -0.2, -0.8, -0.8,
         -0.8, -5.0, 0.0, 8.0, 10.0, 2.0, -2.0, 3.0, 2.0, -0.1, 2.0, 0.0, 6.0, -2.0, 40.0, -2.0,
-        -2.0,
+        -2.0, 0.0,
     ];
     let mut table_j = table_l;
     table_j[Term::JointTorque as usize] = -2.5e-5;
@@ -732,6 +732,75 @@ fn the_velocity_band_sets_where_the_aim_pays_in_full() {
         .validate()
         .unwrap_err();
         assert!(e.to_string().contains("vel_xy_band"), "{e}");
+    }
+}
+
+#[test]
+fn the_throw_term_pays_either_robot_for_robot_js_flight_velocity() {
+    let opt = RewardOptions::default();
+    let w = RewardWeights {
+        jumper_vel_xy_tracking: 30.0,
+        ..RewardWeights::launcher()
+    };
+    assert_eq!(
+        RewardWeights::launcher().jumper_vel_xy_tracking,
+        0.0,
+        "not in the table"
+    );
+    assert_eq!(
+        Term::group_of(Term::JumperVelXyTracking as usize),
+        Group::Coop
+    );
+    let read = |c: &StepContext| {
+        let mut out = RewardTerms::default();
+        compute(c, &w, &Alpha::default(), &opt, &mut out);
+        out.get(Term::JumperVelXyTracking)
+    };
+    // Robot L on the ground (its own phase Initial, its own velocity zero) while Robot J flies
+    // on its command: paid in full, whatever Robot L's own velocity.
+    let mut c = StepContext {
+        phase: Phase::Initial,
+        jumper_phase: Phase::Flight,
+        jumper_v_xy: [1.6, 0.1],
+        jumper_v_xy_command: [1.6, 0.1],
+        ..StepContext::default()
+    };
+    assert!((read(&c) - 30.0).abs() < 1e-12, "{}", read(&c));
+    c.v_xy = [3.0, -2.0];
+    assert!((read(&c) - 30.0).abs() < 1e-12);
+    // It reads Robot J's velocity, not this robot's: this robot's own tracking term is 0 here
+    // (its phase is not Flight) and Robot J's error lowers only the throw term.
+    let mut slow = c;
+    // 0.7 m/s short: the band (0.2) plus the margin (0.5), where f_tol is the table's 0.2.
+    slow.jumper_v_xy = [0.9, 0.1];
+    assert!((read(&slow) - 0.2 * 30.0).abs() < 1e-9, "{}", read(&slow));
+    // Only during Robot J's flight: stacked, or after its touchdown, nothing.
+    for p in [Phase::Initial, Phase::Landing] {
+        let mut off = c;
+        off.jumper_phase = p;
+        assert_eq!(read(&off), 0.0);
+    }
+    // Monotone in the throw's shortfall, and the same law as Robot J's own tracking term.
+    let mut last = f64::INFINITY;
+    for k in 0..30 {
+        let mut s = c;
+        s.jumper_v_xy = [1.6 - 0.05 * k as f64, 0.1];
+        let now = read(&s);
+        assert!(now <= last + 1e-12);
+        last = now;
+        let own = StepContext {
+            phase: Phase::Flight,
+            v_xy: s.jumper_v_xy,
+            v_xy_command: s.jumper_v_xy_command,
+            ..StepContext::default()
+        };
+        let mut out = RewardTerms::default();
+        let jw = RewardWeights {
+            vel_xy_tracking: 30.0,
+            ..RewardWeights::jumper()
+        };
+        compute(&own, &jw, &Alpha::default(), &opt, &mut out);
+        assert!((out.get(Term::VelXyTracking) - now).abs() < 1e-12);
     }
 }
 

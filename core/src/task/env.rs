@@ -1195,6 +1195,8 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
                 launcher_height: rd[LAUNCHER].position[2],
                 jumper_pitch: j.rpy[1],
                 jumper_phase: self.agents[JUMPER].phase.phase(),
+                jumper_v_xy: j.v_xy,
+                jumper_v_xy_command: self.agents[JUMPER].command.velocity_xy,
                 base_force_exceeded: term.base_contact,
                 jumper_fallen: term.jumper_fallen,
             };

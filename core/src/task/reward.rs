@@ -17,7 +17,7 @@ use crate::task::phase::{Phase, CONTACT_FORCE_THRESHOLD};
 use crate::task::tolerance::{tolerance, Sigmoid};
 
 /// Number of reward terms.
-pub const N_TERMS: usize = 30;
+pub const N_TERMS: usize = 31;
 
 /// The reward terms, in [`RewardTerms::NAMES`] order. Each doc gives the table's equation and
 /// any choice made.
@@ -109,6 +109,14 @@ pub enum Term {
     /// `1(h^J_base < 0.4)`: the fallen-jumper termination flag ([`StepContext::jumper_fallen`],
     /// after takeoff; Robot J starts on Robot L's back, above 0.4 m, so it is the same test).
     JumperFall,
+    /// `f_tol(‖v^J_xy − v*^J_xy‖, [−∞, b], 0.5, 0.2) · 1(flight^J)`: Robot J's
+    /// [`Term::VelXyTracking`] read as a cooperation term, so that it can pay Robot L. Not in
+    /// the paper's table (weight 0 there and, by default, here): Robot L's own task terms pay
+    /// only in *its* flight, so nothing but the success pays the launcher for the throw's
+    /// horizontal speed, and a replay of the default's short landings shows Robot J leaving the
+    /// board 0.3–0.4 m/s slower than its command (Robot J's horizontal speed in its flight is
+    /// the throw's: its legs move its base, not its centre of mass).
+    JumperVelXyTracking,
 }
 
 /// Which of `α_regu`, `α_task`, `α_coop` scales a term.
@@ -189,6 +197,9 @@ pub struct RewardWeights {
     pub success: f64,
     pub termination: f64,
     pub jumper_fall: f64,
+    /// Not in the paper's table; absent from a file, 0.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub jumper_vel_xy_tracking: f64,
 }
 
 impl RewardWeights {
@@ -226,6 +237,7 @@ impl RewardWeights {
             success: 40.0,
             termination: -2.0,
             jumper_fall: -2.0,
+            jumper_vel_xy_tracking: 0.0,
         }
     }
 
@@ -272,6 +284,7 @@ impl RewardWeights {
             self.success,
             self.termination,
             self.jumper_fall,
+            self.jumper_vel_xy_tracking,
         ]
     }
 }
@@ -518,8 +531,13 @@ pub struct StepContext {
     pub launcher_height: f64,
     /// Robot J's Euler pitch, rad.
     pub jumper_pitch: f64,
-    /// Robot J's phase (the shared `height_difference` term reads it).
+    /// Robot J's phase (the shared `height_difference` and `jumper_vel_xy_tracking` terms read
+    /// it).
     pub jumper_phase: Phase,
+    /// Robot J's base horizontal velocity, world, m/s.
+    pub jumper_v_xy: [f64; 2],
+    /// Robot J's commanded horizontal velocity, world, m/s.
+    pub jumper_v_xy_command: [f64; 2],
     /// Either robot's trunk contact force exceeded the termination limit.
     pub base_force_exceeded: bool,
     /// Robot J fell (termination check).
@@ -567,6 +585,7 @@ impl RewardTerms {
         "success",
         "termination",
         "jumper_fall",
+        "jumper_vel_xy_tracking",
     ];
 
     /// The weighted value of `term`.
@@ -646,6 +665,11 @@ pub fn raw_terms(ctx: &StepContext, opt: &RewardOptions) -> [f64; N_TERMS] {
         + c.projected_gravity[1] * c.projected_gravity[1];
     let dv = [c.v_xy[0] - c.v_xy_command[0], c.v_xy[1] - c.v_xy_command[1]];
     let dv_norm = crate::math::sqrt(dv[0] * dv[0] + dv[1] * dv[1]);
+    let dvj = [
+        c.jumper_v_xy[0] - c.jumper_v_xy_command[0],
+        c.jumper_v_xy[1] - c.jumper_v_xy_command[1],
+    ];
+    let dvj_norm = crate::math::sqrt(dvj[0] * dvj[0] + dvj[1] * dvj[1]);
     let feet_retract: f64 = c.feet_z.iter().map(|z| (z + 0.15) * (z + 0.15)).sum();
     let inf = f64::INFINITY;
     [
@@ -689,6 +713,7 @@ pub fn raw_terms(ctx: &StepContext, opt: &RewardOptions) -> [f64; N_TERMS] {
         ind(success_paid),
         ind(c.base_force_exceeded),
         ind(c.jumper_fallen),
+        ftol(dvj_norm, -inf, opt.vel_xy_band, 0.5, 0.2) * ind(c.jumper_phase == Phase::Flight),
     ]
 }
 
