@@ -768,10 +768,9 @@ fn the_throw_term_pays_either_robot_for_robot_js_flight_velocity() {
     assert!((read(&c) - 30.0).abs() < 1e-12, "{}", read(&c));
     c.v_xy = [3.0, -2.0];
     assert!((read(&c) - 30.0).abs() < 1e-12);
-    // It reads Robot J's velocity, not this robot's: this robot's own tracking term is 0 here
-    // (its phase is not Flight) and Robot J's error lowers only the throw term.
+    // Robot J's error lowers it: 0.7 m/s short is the band (0.2) plus the margin (0.5), where
+    // f_tol is the table's 0.2.
     let mut slow = c;
-    // 0.7 m/s short: the band (0.2) plus the margin (0.5), where f_tol is the table's 0.2.
     slow.jumper_v_xy = [0.9, 0.1];
     assert!((read(&slow) - 0.2 * 30.0).abs() < 1e-9, "{}", read(&slow));
     // Only during Robot J's flight: stacked, or after its touchdown, nothing.

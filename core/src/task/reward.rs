@@ -663,13 +663,12 @@ pub fn raw_terms(ctx: &StepContext, opt: &RewardOptions) -> [f64; N_TERMS] {
     }
     let g_xy = c.projected_gravity[0] * c.projected_gravity[0]
         + c.projected_gravity[1] * c.projected_gravity[1];
-    let dv = [c.v_xy[0] - c.v_xy_command[0], c.v_xy[1] - c.v_xy_command[1]];
-    let dv_norm = crate::math::sqrt(dv[0] * dv[0] + dv[1] * dv[1]);
-    let dvj = [
-        c.jumper_v_xy[0] - c.jumper_v_xy_command[0],
-        c.jumper_v_xy[1] - c.jumper_v_xy_command[1],
-    ];
-    let dvj_norm = crate::math::sqrt(dvj[0] * dvj[0] + dvj[1] * dvj[1]);
+    // One law for `vel_xy_tracking` and its cooperation twin `jumper_vel_xy_tracking`.
+    let vel_xy_score = |v: [f64; 2], command: [f64; 2]| {
+        let d = [v[0] - command[0], v[1] - command[1]];
+        let norm = crate::math::sqrt(d[0] * d[0] + d[1] * d[1]);
+        ftol(norm, f64::NEG_INFINITY, opt.vel_xy_band, 0.5, 0.2)
+    };
     let feet_retract: f64 = c.feet_z.iter().map(|z| (z + 0.15) * (z + 0.15)).sum();
     let inf = f64::INFINITY;
     [
@@ -690,7 +689,7 @@ pub fn raw_terms(ctx: &StepContext, opt: &RewardOptions) -> [f64; N_TERMS] {
         g_xy,
         g_xy * ind(c.success),
         ftol(c.base_height - c.height_command, 0.0, inf, 0.2, 0.2) * flight,
-        ftol(dv_norm, -inf, opt.vel_xy_band, 0.5, 0.2) * flight,
+        vel_xy_score(c.v_xy, c.v_xy_command) * flight,
         ftol(
             libm::fabs(c.yaw_rate - c.yaw_rate_command),
             -inf,
@@ -713,7 +712,7 @@ pub fn raw_terms(ctx: &StepContext, opt: &RewardOptions) -> [f64; N_TERMS] {
         ind(success_paid),
         ind(c.base_force_exceeded),
         ind(c.jumper_fallen),
-        ftol(dvj_norm, -inf, opt.vel_xy_band, 0.5, 0.2) * ind(c.jumper_phase == Phase::Flight),
+        vel_xy_score(c.jumper_v_xy, c.jumper_v_xy_command) * ind(c.jumper_phase == Phase::Flight),
     ]
 }
 
