@@ -124,8 +124,13 @@ impl TrainSettings {
         )
         .map_err(|e| CliError(format!("PPO defaults: {e}")))?;
         // PpoConfig itself accepts unknown keys; a typo must not silently train defaults.
-        if let Some(k) = s.ppo.keys().find(|k| !base.contains_key(*k)) {
-            let known: Vec<&str> = base.keys().map(String::as_str).collect();
+        // Keys whose default is `None` are absent from the serialised defaults.
+        const UNSET_BY_DEFAULT: [&str; 1] = ["kl_threshold_final"];
+        let known_key = |k: &str| base.contains_key(k) || UNSET_BY_DEFAULT.contains(&k);
+        if let Some(k) = s.ppo.keys().find(|k| !known_key(k)) {
+            let mut known: Vec<&str> = base.keys().map(String::as_str).collect();
+            known.extend(UNSET_BY_DEFAULT);
+            known.sort_unstable();
             return Err(CliError(format!(
                 "train.ppo.{k}: unknown field `{k}`, expected one of {}",
                 known.join(", ")
@@ -432,6 +437,8 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         // A second Ctrl-C while saving is ignored; the handler only raises the flag.
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::SeqCst));
     }
+    // The run's budget is the horizon of the annealed KL target (`kl_threshold_final`).
+    trainer.set_horizon(settings.iterations);
     let started = Instant::now();
     let first = trainer.iteration();
     let mut last = json!({});
@@ -1184,4 +1191,28 @@ pub fn export(dir: &Path, out: &Path) -> Result<Value, CliError> {
     )?;
     files.push(mpath.display().to_string());
     Ok(json!({ "files": files }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::TaskConfig;
+
+    fn ppo_of(text: &str) -> Result<PpoConfig, CliError> {
+        let cfg = TaskConfig::parse(text, "test", None).map_err(|e| CliError(e.to_string()))?;
+        TrainSettings::from_config(&cfg).map(|(_, p)| p)
+    }
+
+    #[test]
+    fn keys_unset_by_default_are_known_and_checked() {
+        let base = "extends = \"aliengo-go1-base\"\n[train.ppo]\n";
+        assert_eq!(ppo_of(base).unwrap().kl_threshold_final, None);
+        let p = ppo_of(&format!("{base}kl_threshold_final = 0.002\n")).unwrap();
+        assert_eq!(p.kl_threshold_final, Some(0.002));
+        let e = ppo_of(&format!("{base}kl_threshold_final = -1.0\n")).unwrap_err();
+        assert!(e.to_string().contains("kl_threshold_final"), "{e}");
+        let e = ppo_of(&format!("{base}kl_treshold_final = 0.002\n")).unwrap_err();
+        assert!(e.to_string().contains("unknown field"), "{e}");
+        assert!(e.to_string().contains("kl_threshold_final"), "{e}");
+    }
 }

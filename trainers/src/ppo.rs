@@ -31,6 +31,13 @@
 //! min(lr · lr_factor, lr_max)` if `KL < threshold / kl_factor`. Defaults: threshold 0.016,
 //! factors 2 and 1.5, bounds `[1e-6, 1e-2]` (skrl's).
 //!
+//! An optional `kl_threshold_final` anneals the target itself: it moves geometrically from
+//! `kl_threshold` at the first iteration to `kl_threshold_final` at the last one of the
+//! horizon set by [`Trainer::set_horizon`](crate::Trainer::set_horizon) (the run's
+//! iteration budget), so the rule lowers the learning rate as the budget ends — the
+//! KL-adaptive counterpart of CleanRL's linear `anneal_lr` (annealing the rate itself would
+//! be undone by the rule, which raises it whenever the KL falls under the target).
+//!
 //! # Normalisers
 //! Observations and the centralized state are normalised with the statistics frozen at the
 //! start of a rollout; the rollout's raw data is merged into them after it (so the stored
@@ -88,6 +95,10 @@ pub struct PpoConfig {
     pub learning_rate: f64,
     /// KL-adaptive threshold (0.016); `None` keeps the learning rate fixed.
     pub kl_threshold: Option<f64>,
+    /// KL target at the end of the horizon (see the [module docs](self)); `None` (the
+    /// default, skrl's) keeps `kl_threshold` throughout. Needs `kl_threshold`.
+    #[serde(default)]
+    pub kl_threshold_final: Option<f64>,
     /// KL band factor (2).
     pub kl_factor: f64,
     /// Learning-rate factor (1.5).
@@ -156,6 +167,7 @@ impl Default for PpoConfig {
             lambda: 0.95,
             learning_rate: 5e-4,
             kl_threshold: Some(0.016),
+            kl_threshold_final: None,
             kl_factor: 2.0,
             lr_factor: 1.5,
             lr_min: 1e-6,
@@ -222,6 +234,16 @@ impl PpoConfig {
             if !(self.kl_factor > 1.0 && self.lr_factor > 1.0) {
                 return bad("kl_factor/lr_factor", "must be > 1");
             }
+        }
+        match (self.kl_threshold, self.kl_threshold_final) {
+            (_, Some(k)) if !pos(k) => return bad("kl_threshold_final", "must be finite and > 0"),
+            (None, Some(_)) => {
+                return bad(
+                    "kl_threshold_final",
+                    "needs kl_threshold (the KL-adaptive rule)",
+                )
+            }
+            _ => {}
         }
         for (f, v) in [
             ("ratio_clip", self.ratio_clip),
@@ -339,9 +361,22 @@ pub fn gae(
     Ok(())
 }
 
-/// skrl's KL-adaptive rule (see the [module docs](self)); returns the new learning rate.
-pub fn kl_adaptive_lr(config: &PpoConfig, lr: f64, kl: f64) -> f64 {
-    match config.kl_threshold {
+impl PpoConfig {
+    /// The KL target at `progress` ∈ [0, 1] through the horizon (clamped): `kl_threshold`,
+    /// moved geometrically towards `kl_threshold_final` when that is set.
+    pub fn kl_threshold_at(&self, progress: f64) -> Option<f64> {
+        let th = self.kl_threshold?;
+        Some(match self.kl_threshold_final {
+            None => th,
+            Some(end) => th * (end / th).powf(progress.clamp(0.0, 1.0)),
+        })
+    }
+}
+
+/// skrl's KL-adaptive rule (see the [module docs](self)) with the target at `progress`
+/// through the horizon ([`PpoConfig::kl_threshold_at`]); returns the new learning rate.
+pub fn kl_adaptive_lr(config: &PpoConfig, lr: f64, kl: f64, progress: f64) -> f64 {
+    match config.kl_threshold_at(progress) {
         None => lr,
         Some(th) => {
             if kl > th * config.kl_factor {
@@ -380,10 +415,45 @@ mod tests {
     #[test]
     fn kl_rule() {
         let c = PpoConfig::default();
-        assert!((kl_adaptive_lr(&c, 1e-3, 0.05) - 1e-3 / 1.5).abs() < 1e-15);
-        assert!((kl_adaptive_lr(&c, 1e-3, 0.001) - 1.5e-3).abs() < 1e-15);
-        assert_eq!(kl_adaptive_lr(&c, 1e-3, 0.016), 1e-3);
-        assert_eq!(kl_adaptive_lr(&c, 1e-2, 0.0), 1e-2);
-        assert_eq!(kl_adaptive_lr(&c, 1e-6, 1.0), 1e-6);
+        assert!((kl_adaptive_lr(&c, 1e-3, 0.05, 0.0) - 1e-3 / 1.5).abs() < 1e-15);
+        assert!((kl_adaptive_lr(&c, 1e-3, 0.001, 0.0) - 1.5e-3).abs() < 1e-15);
+        assert_eq!(kl_adaptive_lr(&c, 1e-3, 0.016, 0.0), 1e-3);
+        assert_eq!(kl_adaptive_lr(&c, 1e-2, 0.0, 0.0), 1e-2);
+        assert_eq!(kl_adaptive_lr(&c, 1e-6, 1.0, 0.0), 1e-6);
+        // Without a final target the progress changes nothing.
+        assert_eq!(kl_adaptive_lr(&c, 1e-3, 0.016, 1.0), 1e-3);
+    }
+
+    #[test]
+    fn kl_target_anneals_geometrically_over_the_horizon() {
+        let c = PpoConfig {
+            kl_threshold_final: Some(0.004),
+            ..PpoConfig::default()
+        };
+        c.validate().unwrap();
+        let at = |p: f64| c.kl_threshold_at(p).unwrap();
+        assert!((at(0.0) - 0.016).abs() < 1e-15);
+        assert!((at(1.0) - 0.004).abs() < 1e-15);
+        assert!((at(0.5) - 0.008).abs() < 1e-15);
+        assert_eq!(at(2.0), at(1.0));
+        assert_eq!(at(-1.0), at(0.0));
+        // A KL on target at the start is over the band at the end: the rate falls.
+        assert_eq!(kl_adaptive_lr(&c, 1e-3, 0.016, 0.0), 1e-3);
+        assert!((kl_adaptive_lr(&c, 1e-3, 0.016, 1.0) - 1e-3 / 1.5).abs() < 1e-15);
+        // Bad values are named.
+        for bad in [
+            PpoConfig {
+                kl_threshold_final: Some(0.0),
+                ..PpoConfig::default()
+            },
+            PpoConfig {
+                kl_threshold: None,
+                kl_threshold_final: Some(0.004),
+                ..PpoConfig::default()
+            },
+        ] {
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains("kl_threshold_final"), "{e}");
+        }
     }
 }

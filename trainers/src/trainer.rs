@@ -227,6 +227,8 @@ pub struct Trainer {
     pub(crate) state_scaler: RunningScaler,
     pub(crate) rng: Pcg64Mcg,
     pub(crate) iteration: u64,
+    /// Iterations the schedules (the annealed KL target) run over; `None`: no schedule.
+    horizon: Option<u64>,
     pub(crate) total_samples: u64,
     pub(crate) ep_len: Vec<u64>,
     state_raw: Vec<f32>,
@@ -381,6 +383,7 @@ impl Trainer {
             ep_len: vec![0; n],
             rng,
             iteration: 0,
+            horizon: None,
             total_samples: 0,
             agents,
             dims,
@@ -401,6 +404,24 @@ impl Trainer {
     /// Iterations done.
     pub fn iteration(&self) -> u64 {
         self.iteration
+    }
+
+    /// Sets the iteration count the schedules run over (the run's budget: `cojump train` sets
+    /// it to `--iterations`): the annealed KL target
+    /// ([`PpoConfig::kl_threshold_final`]) reaches its final value at the horizon's last
+    /// iteration and stays there after it. Unset, the target stays at its start (progress 0). A resumed run given
+    /// a larger budget stretches the schedule: the target moves back up to where the new
+    /// budget puts it.
+    pub fn set_horizon(&mut self, iterations: u64) {
+        self.horizon = Some(iterations.max(1));
+    }
+
+    /// Where the next update stands in the horizon, in [0, 1]: 0 at the first iteration, 1
+    /// at the horizon's last and after it (0 with no horizon).
+    pub fn progress(&self) -> f64 {
+        self.horizon.map_or(0.0, |h| {
+            (self.iteration as f64 / (h.saturating_sub(1)).max(1) as f64).min(1.0)
+        })
     }
 
     /// Samples (steps × envs) collected so far.
@@ -766,6 +787,7 @@ impl Trainer {
     }
 
     fn update(&mut self) -> Result<Vec<AgentStats>> {
+        let progress = self.progress();
         let cfg = &self.config;
         let n = self.dims.num_envs;
         let total = cfg.rollout * n;
@@ -869,7 +891,7 @@ impl Trainer {
                 }
             }
             for (a, ag) in self.agents.iter_mut().enumerate() {
-                ag.lr = kl_adaptive_lr(cfg, ag.lr, kl_epoch[a] / cfg.minibatches as f64);
+                ag.lr = kl_adaptive_lr(cfg, ag.lr, kl_epoch[a] / cfg.minibatches as f64, progress);
             }
         }
 
