@@ -28,9 +28,29 @@ fn train_resume_eval_export() {
     let cfg = common::tiny_config(&d);
     let run = d.join("run");
     let run_s = run.to_str().unwrap();
-    let (code, _, err) = common::train(&cfg, &run, &["--iterations", "2", "--seed", "3"]);
+    let (code, _, err) = common::train(
+        &cfg,
+        &run,
+        &["--iterations", "2", "--seed", "3", "--keep-every", "1"],
+    );
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("it 2/2"), "{err}");
+    // A snapshot per iteration; the last one is the run's checkpoint, and each one evaluates
+    // as a run directory does.
+    let snap = |it: u64| run.join("snapshots").join(format!("iter-{it:06}"));
+    for f in ["config.toml", "checkpoint.safetensors"] {
+        assert_eq!(
+            std::fs::read(snap(2).join(f)).unwrap(),
+            std::fs::read(run.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    assert_ne!(
+        std::fs::read(snap(1).join("checkpoint.safetensors")).unwrap(),
+        std::fs::read(run.join("checkpoint.safetensors")).unwrap()
+    );
+    let at = |d: &Path| common::eval_small(&["--checkpoint", d.to_str().unwrap()]);
+    assert_eq!(at(&snap(2))["over_seeds"], at(&run)["over_seeds"]);
     for f in [
         "config.toml",
         "checkpoint.safetensors",

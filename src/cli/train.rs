@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 use super::rollout::{stage_params, Stage};
-use super::sim::write_atomic;
+use super::sim::{write_atomic, write_atomic_bytes};
 use super::CliError;
 use crate::config::TaskConfig;
 use crate::replay::{EpisodePicker, SetOrder};
@@ -38,6 +38,11 @@ pub struct TrainSettings {
     pub iterations: u64,
     /// Write a checkpoint every this many iterations (and at the end, and on Ctrl-C).
     pub checkpoint_every: u64,
+    /// Also keep the checkpoint every this many iterations, as `snapshots/iter-NNNNNN/` (a
+    /// copy of `config.toml` and `checkpoint.safetensors`, which `eval`, `export`, `replay`
+    /// and `--init-from` read as they read the run); 0 keeps none. Each is the size of the
+    /// checkpoint (~6 MB with the `cpu` network).
+    pub keep_every: u64,
     /// The actor and critic sizes: a [`Network`] preset (`train.ppo.actor_hidden` /
     /// `critic_hidden`, where given, win over it).
     pub network: Network,
@@ -80,6 +85,7 @@ impl Default for TrainSettings {
             envs: 256,
             iterations: 3000,
             checkpoint_every: 50,
+            keep_every: 0,
             network: Network::Paper,
             stagger: true,
             ppo: toml::Table::new(),
@@ -180,6 +186,10 @@ pub struct TrainArgs {
     /// Total iterations (overrides train.iterations).
     #[arg(long)]
     pub iterations: Option<u64>,
+    /// Keep a snapshot of the checkpoint every N iterations (overrides train.keep_every;
+    /// 0: none).
+    #[arg(long)]
+    pub keep_every: Option<u64>,
     /// Continue the run in this directory.
     #[arg(long, conflicts_with = "init_from")]
     pub resume: Option<PathBuf>,
@@ -330,6 +340,21 @@ fn truncate_csv(path: &Path, iteration: u64) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Copies the run's `config.toml` and checkpoint to `snapshots/iter-NNNNNN/` (each file
+/// written whole, then renamed).
+fn snapshot(dir: &Path, iteration: u64) -> Result<(), CliError> {
+    let snap = dir.join("snapshots").join(format!("iter-{iteration:06}"));
+    std::fs::create_dir_all(&snap).map_err(|e| CliError(format!("{}: {e}", snap.display())))?;
+    // The checkpoint last: a snapshot holding one has its config.
+    for f in ["config.toml", CHECKPOINT] {
+        let from = dir.join(f);
+        let bytes =
+            std::fs::read(&from).map_err(|e| CliError(format!("{}: {e}", from.display())))?;
+        write_atomic_bytes(&snap.join(f), &bytes)?;
+    }
+    Ok(())
+}
+
 fn save(trainer: &Trainer, env: &CojumpTraining, dir: &Path) -> Result<(), CliError> {
     let extra = serde_json::to_value(env.checkpoint_state())
         .map_err(|e| CliError(format!("checkpoint state: {e}")))?;
@@ -358,6 +383,9 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
     };
     let (mut settings, mut ppo) = TrainSettings::from_config(&cfg)?;
     settings.override_with(&mut ppo, args.envs, args.network);
+    if let Some(n) = args.keep_every {
+        settings.keep_every = n;
+    }
     if let Some(n) = args.iterations {
         settings.iterations = n;
     }
@@ -549,8 +577,12 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
                 hms(eta)
             );
         }
-        if st.iteration % settings.checkpoint_every == 0 {
+        let keep = settings.keep_every > 0 && st.iteration % settings.keep_every == 0;
+        if keep || st.iteration % settings.checkpoint_every == 0 {
             save(&trainer, &env, &dir)?;
+        }
+        if keep {
+            snapshot(&dir, st.iteration)?;
         }
     }
     save(&trainer, &env, &dir)?;
