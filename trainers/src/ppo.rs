@@ -194,6 +194,16 @@ impl Default for PpoConfig {
 }
 
 impl PpoConfig {
+    /// The KL target at `progress` ∈ [0, 1] through the horizon (clamped): `kl_threshold`,
+    /// moved geometrically towards `kl_threshold_final` when that is set.
+    pub fn kl_threshold_at(&self, progress: f64) -> Option<f64> {
+        let th = self.kl_threshold?;
+        Some(match self.kl_threshold_final {
+            None => th,
+            Some(end) => th * (end / th).powf(progress.clamp(0.0, 1.0)),
+        })
+    }
+
     /// Refuses out-of-range values.
     ///
     /// # Errors
@@ -359,18 +369,6 @@ pub fn gae(
         }
     }
     Ok(())
-}
-
-impl PpoConfig {
-    /// The KL target at `progress` ∈ [0, 1] through the horizon (clamped): `kl_threshold`,
-    /// moved geometrically towards `kl_threshold_final` when that is set.
-    pub fn kl_threshold_at(&self, progress: f64) -> Option<f64> {
-        let th = self.kl_threshold?;
-        Some(match self.kl_threshold_final {
-            None => th,
-            Some(end) => th * (end / th).powf(progress.clamp(0.0, 1.0)),
-        })
-    }
 }
 
 /// skrl's KL-adaptive rule (see the [module docs](self)) with the target at `progress`

@@ -409,9 +409,9 @@ impl Trainer {
     /// Sets the iteration count the schedules run over (the run's budget: `cojump train` sets
     /// it to `--iterations`): the annealed KL target
     /// ([`PpoConfig::kl_threshold_final`]) reaches its final value at the horizon's last
-    /// iteration and stays there after it. Unset, the target stays at its start (progress 0). A resumed run given
-    /// a larger budget stretches the schedule: the target moves back up to where the new
-    /// budget puts it.
+    /// iteration and stays there after it. Unset, the target stays at its start (progress
+    /// 0). A resumed run given a larger budget stretches the schedule: the target moves back
+    /// up to where the new budget puts it.
     pub fn set_horizon(&mut self, iterations: u64) {
         self.horizon = Some(iterations.max(1));
     }
