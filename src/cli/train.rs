@@ -129,13 +129,12 @@ impl TrainSettings {
                 .map_err(|e| CliError(format!("PPO defaults: {e}")))?,
         )
         .map_err(|e| CliError(format!("PPO defaults: {e}")))?;
-        // PpoConfig itself accepts unknown keys; a typo must not silently train defaults.
-        // Keys whose default is `None` are absent from the serialised defaults.
-        const UNSET_BY_DEFAULT: [&str; 1] = ["kl_threshold_final"];
-        let known_key = |k: &str| base.contains_key(k) || UNSET_BY_DEFAULT.contains(&k);
-        if let Some(k) = s.ppo.keys().find(|k| !known_key(k)) {
-            let mut known: Vec<&str> = base.keys().map(String::as_str).collect();
-            known.extend(UNSET_BY_DEFAULT);
+        // PpoConfig itself accepts unknown keys; a typo must not silently train defaults. The
+        // known keys are the struct's own fields (a field whose default is `None` is absent
+        // from the serialised defaults).
+        let fields = struct_fields::<PpoConfig>();
+        if let Some(k) = s.ppo.keys().find(|k| !fields.contains(&k.as_str())) {
+            let mut known = fields.to_vec();
             known.sort_unstable();
             return Err(CliError(format!(
                 "train.ppo.{k}: unknown field `{k}`, expected one of {}",
@@ -159,6 +158,36 @@ impl TrainSettings {
             .map_err(|e| CliError(format!("train.ppo: {e}")))?;
         Ok((s, ppo))
     }
+}
+
+/// The field names serde derives for the struct `T`: the list its `Deserialize` hands to
+/// `deserialize_struct`, caught by a deserializer that reads nothing.
+fn struct_fields<T: serde::de::DeserializeOwned>() -> &'static [&'static str] {
+    use serde::de::{self, Visitor};
+    struct Fields<'a>(&'a mut &'static [&'static str]);
+    impl<'de> de::Deserializer<'de> for Fields<'_> {
+        type Error = de::value::Error;
+        fn deserialize_any<V: Visitor<'de>>(self, _: V) -> Result<V::Value, Self::Error> {
+            Err(de::Error::custom("field names only"))
+        }
+        fn deserialize_struct<V: Visitor<'de>>(
+            self,
+            _: &'static str,
+            fields: &'static [&'static str],
+            _: V,
+        ) -> Result<V::Value, Self::Error> {
+            *self.0 = fields;
+            Err(de::Error::custom("field names only"))
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
+            identifier ignored_any
+        }
+    }
+    let mut fields: &'static [&'static str] = &[];
+    let _ = T::deserialize(Fields(&mut fields));
+    fields
 }
 
 /// Options of `cojump train` (its command-line flags).
@@ -1246,5 +1275,14 @@ mod tests {
         let e = ppo_of(&format!("{base}kl_treshold_final = 0.002\n")).unwrap_err();
         assert!(e.to_string().contains("unknown field"), "{e}");
         assert!(e.to_string().contains("kl_threshold_final"), "{e}");
+        // The field list holds every key of the serialised defaults, and the unset one.
+        let fields = struct_fields::<PpoConfig>();
+        let defaults: toml::Table =
+            toml::from_str(&toml::to_string(&PpoConfig::default()).unwrap()).unwrap();
+        assert!(
+            defaults.keys().all(|k| fields.contains(&k.as_str())),
+            "{fields:?}"
+        );
+        assert_eq!(fields.len(), defaults.len() + 1, "{fields:?}");
     }
 }
