@@ -259,14 +259,89 @@ pub(crate) fn draw_mesh<DB: DrawingBackend>(
     mesh.draw().map_err(draw_err(png))
 }
 
-/// Draws `chart`'s series legend in the one style of every plot (upper left, on a light box).
+/// The series of one y axis and that axis' range: what a legend box could hide.
+pub(crate) struct Layer<'a> {
+    /// Every line drawn against this axis.
+    pub series: &'a [&'a [(f64, f64)]],
+    /// The axis' range (data units).
+    pub y: std::ops::Range<f64>,
+}
+
+/// The legend position, of plotters' nine, whose box hides the fewest data points of `layers`
+/// over the x range `x`, in a plotting area of `plot_px` pixels, for a legend of `labels`.
+/// Ties go to the corners first (upper left, upper right, lower left, lower right), so a
+/// panel with room everywhere keeps the upper left of every plot.
+pub(crate) fn quiet_position(
+    layers: &[Layer],
+    x: &std::ops::Range<f64>,
+    plot_px: (u32, u32),
+    labels: &[&str],
+) -> SeriesLabelPosition {
+    use SeriesLabelPosition::*;
+    // The legend box at 13 px text: ~18 px a row, ~6 px a character beside a 40 px marker
+    // column (measured on the PNGs this module draws).
+    let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+    let w = ((40.0 + 6.2 * chars as f64) / f64::from(plot_px.0.max(1))).min(1.0);
+    let h = ((8.0 + 18.0 * labels.len() as f64) / f64::from(plot_px.1.max(1))).min(1.0);
+    let span = |r: &std::ops::Range<f64>| {
+        if r.end > r.start {
+            r.end - r.start
+        } else {
+            1.0
+        }
+    };
+    let (x0, xs) = (x.start, span(x));
+    // Box extents in [0, 1] of the plotting area, y upwards.
+    let along = |k: usize, size: f64| match k {
+        0 => (0.0, size),
+        1 => (0.5 - size / 2.0, 0.5 + size / 2.0),
+        _ => (1.0 - size, 1.0),
+    };
+    // (position, column 0/1/2 left to right, row 0/1/2 bottom to top), in tie-break order.
+    let candidates = [
+        (UpperLeft, 0, 2),
+        (UpperRight, 2, 2),
+        (LowerLeft, 0, 0),
+        (LowerRight, 2, 0),
+        (UpperMiddle, 1, 2),
+        (LowerMiddle, 1, 0),
+        (MiddleLeft, 0, 1),
+        (MiddleRight, 2, 1),
+        (MiddleMiddle, 1, 1),
+    ];
+    let mut best = (UpperLeft, usize::MAX);
+    for (pos, col, row) in candidates {
+        let ((bx0, bx1), (by0, by1)) = (along(col, w), along(row, h));
+        let mut hidden = 0;
+        for layer in layers {
+            let (y0, ys) = (layer.y.start, span(&layer.y));
+            for s in layer.series {
+                hidden += s
+                    .iter()
+                    .filter(|&&(px, py)| {
+                        let (u, v) = ((px - x0) / xs, (py - y0) / ys);
+                        (bx0..=bx1).contains(&u) && (by0..=by1).contains(&v)
+                    })
+                    .count();
+            }
+        }
+        if hidden < best.1 {
+            best = (pos, hidden);
+        }
+    }
+    best.0
+}
+
+/// Draws `chart`'s series legend at `position` in the one style of every plot (on a light
+/// box; [`quiet_position`] chooses where it hides least).
 pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
     png: &Path,
 ) -> Result<(), CliError> {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(position)
         .label_font(("sans-serif", 13).into_font())
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
@@ -444,9 +519,25 @@ fn render(
             .x_label_area_size(if last { 40 } else { 22 })
             .y_label_area_size(70)
             .right_y_label_area_size(if sec.is_empty() { 10 } else { 70 })
-            .build_cartesian_2d(xr.clone(), yr)
+            .build_cartesian_2d(xr.clone(), yr.clone())
             .map_err(&de)?
-            .set_secondary_coord(xr.clone(), yr2);
+            .set_secondary_coord(xr.clone(), yr2.clone());
+        let labels: Vec<&str> = prim.iter().chain(&sec).map(|s| s.1).collect();
+        let position = quiet_position(
+            &[
+                Layer {
+                    series: &pr,
+                    y: yr.clone(),
+                },
+                Layer {
+                    series: &sr,
+                    y: yr2.clone(),
+                },
+            ],
+            &xr,
+            chart.plotting_area().dim_in_pixel(),
+            &labels,
+        );
         let mut mesh = chart.configure_mesh();
         mesh.x_labels(8).x_label_formatter(&xlabel);
         draw_mesh(&mut mesh, ylabel, last.then_some("samples"), path)?;
@@ -481,7 +572,7 @@ fn render(
                 .label(name)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
-        draw_legend(&mut chart, path)?;
+        draw_legend(&mut chart, position, path)?;
     }
     root.present().map_err(&de)?;
     Ok(())
@@ -489,7 +580,52 @@ fn render(
 
 #[cfg(test)]
 mod tests {
-    use super::windowed_mean;
+    use super::{quiet_position, windowed_mean, Layer};
+    use plotters::prelude::SeriesLabelPosition as P;
+
+    fn line(from: f64, to: f64) -> Vec<(f64, f64)> {
+        (0..=100)
+            .map(|k| {
+                let t = f64::from(k) / 100.0;
+                (t, from + (to - from) * t)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_legend_goes_where_it_hides_the_fewest_points() {
+        let px = (1000, 200);
+        let labels = ["a series", "another"];
+        let at = |series: &[&[(f64, f64)]], other: &[&[(f64, f64)]]| {
+            quiet_position(
+                &[
+                    Layer {
+                        series,
+                        y: 0.0..1.0,
+                    },
+                    Layer {
+                        series: other,
+                        y: -1.0..1.0,
+                    },
+                ],
+                &(0.0..1.0),
+                px,
+                &labels,
+            )
+        };
+        // A rising line leaves the upper left empty, the first choice.
+        assert!(matches!(at(&[&line(0.0, 1.0)], &[]), P::UpperLeft));
+        // A falling one crosses it; the upper right is empty.
+        assert!(matches!(at(&[&line(1.0, 0.0)], &[]), P::UpperRight));
+        // A line along the top leaves the lower corners; one along the bottom of the second
+        // axis (its range −1..1, so −0.95 is at the bottom) then leaves the middle.
+        let top = line(0.95, 0.95);
+        assert!(matches!(at(&[&top], &[]), P::LowerLeft));
+        assert!(matches!(at(&[&top], &[&line(-0.95, -0.95)]), P::MiddleLeft));
+        // Points outside the x range hide nothing.
+        let shifted: Vec<(f64, f64)> = line(1.0, 0.0).iter().map(|&(x, y)| (x + 5.0, y)).collect();
+        assert!(matches!(at(&[&shifted], &[]), P::UpperLeft));
+    }
 
     #[test]
     fn windowed_mean_is_the_share_of_the_window_s_episodes() {

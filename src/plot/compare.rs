@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 use plotters::prelude::*;
 
 use super::{
-    draw_err, draw_legend, draw_mesh, read_named_columns, sample_label, write_png_atomic, y_range,
-    TAB10,
+    draw_err, draw_legend, draw_mesh, quiet_position, read_named_columns, sample_label,
+    write_png_atomic, y_range, Layer, TAB10,
 };
 use crate::cli::CliError;
 
@@ -337,8 +337,17 @@ fn render(
             .caption(caption, ("sans-serif", 18).into_font())
             .x_label_area_size(if bottom { 40 } else { 22 })
             .y_label_area_size(64)
-            .build_cartesian_2d(xr.clone(), yr)
+            .build_cartesian_2d(xr.clone(), yr.clone())
             .map_err(&de)?;
+        let position = quiet_position(
+            &[Layer {
+                series: &refs,
+                y: yr,
+            }],
+            &xr,
+            chart.plotting_area().dim_in_pixel(),
+            labels,
+        );
         let mut mesh = chart.configure_mesh();
         mesh.x_labels(7).x_label_formatter(&sample_label);
         draw_mesh(&mut mesh, ylabel, bottom.then_some("samples"), path)?;
@@ -354,7 +363,7 @@ fn render(
             }
         }
         if k == 0 {
-            draw_legend(&mut chart, path)?;
+            draw_legend(&mut chart, position, path)?;
         }
     }
     root.present().map_err(&de)?;

@@ -11,7 +11,9 @@ use plotters::prelude::*;
 
 use super::Replay;
 use crate::cli::CliError;
-use crate::plot::{draw_err, draw_legend, draw_mesh, write_png_atomic, y_range, TAB10};
+use crate::plot::{
+    draw_err, draw_legend, draw_mesh, quiet_position, write_png_atomic, y_range, Layer, TAB10,
+};
 
 const LAUNCHER: RGBColor = TAB10[0];
 const JUMPER: RGBColor = TAB10[3];
@@ -172,6 +174,16 @@ fn draw_episode(replay: &Replay, path: &Path) -> Result<(), CliError> {
         bands.extend(flight.iter().map(|&(a, b)| shade(a, b, TAB10[1])));
         bands.extend(landing.iter().map(|&(a, b)| shade(a, b, TAB10[2])));
         chart.draw_series(bands).map_err(&de)?;
+        let labels: Vec<&str> = lines.iter().map(|l| l.1.as_str()).collect();
+        let position = quiet_position(
+            &[Layer {
+                series: &ys,
+                y: yr.clone(),
+            }],
+            &(0.0..t_end),
+            chart.plotting_area().dim_in_pixel(),
+            &labels,
+        );
         let mut mesh = chart.configure_mesh();
         mesh.x_labels(10);
         draw_mesh(&mut mesh, ylabel, last.then_some("time (s)"), path)?;
@@ -187,7 +199,7 @@ fn draw_episode(replay: &Replay, path: &Path) -> Result<(), CliError> {
             }
         }
         if legend {
-            draw_legend(&mut chart, path)?;
+            draw_legend(&mut chart, position, path)?;
         }
     }
     root.present().map_err(&de)?;
