@@ -113,16 +113,17 @@ fn train_resume_eval_export() {
             assert!((rate + sum - 1.0).abs() < 1e-9, "{r}");
         }
     }
-    // A log of an older build, which wrote no outcome columns and no `landing_height` or
-    // `jumper_vel_xy_tracking` term: resumed, it gets today's header and its rows empty fields
-    // there, every other field under its own name; the new rows fill them.
+    // A log of an older build, which wrote no outcome columns and no `landing_height`,
+    // `jumper_vel_xy_tracking` or `landed_power` term: resumed, it gets today's header and its
+    // rows empty fields there, every other field under its own name; the new rows fill them.
     let added = |h: &str| {
         h.starts_with("outcome_")
             || h.starts_with("landing_")
             || h.ends_with("_landing_height")
             || h.ends_with("_jumper_vel_xy_tracking")
+            || h.ends_with("_landed_power")
     };
-    assert_eq!(header.iter().filter(|h| added(h)).count(), 12, "{header:?}");
+    assert_eq!(header.iter().filter(|h| added(h)).count(), 14, "{header:?}");
     let strip = |line: &str| -> String {
         line.split(',')
             .zip(&header)

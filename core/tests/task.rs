@@ -302,7 +302,7 @@ fn paper_weights_match_the_table_and_the_default_departs_only_where_documented()
     let table_l = [
         -6.0, -6.0, -2.5e-7, -1.0e-4, -2.5e-6, -0.5, -0.1, -0.1, -0.5, -0.2, -0.2, -0.8, -0.8,
         -0.8, -5.0, 0.0, 8.0, 10.0, 2.0, -2.0, 3.0, 2.0, -0.1, 2.0, 0.0, 6.0, -2.0, 40.0, -2.0,
-        -2.0, 0.0,
+        -2.0, 0.0, 0.0,
     ];
     let mut table_j = table_l;
     table_j[Term::JointTorque as usize] = -2.5e-5;
@@ -800,6 +800,67 @@ fn the_throw_term_pays_either_robot_for_robot_js_flight_velocity() {
         };
         compute(&own, &jw, &Alpha::default(), &opt, &mut out);
         assert!((out.get(Term::VelXyTracking) - now).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn the_landed_power_term_charges_each_robot_its_own_power_after_robot_js_touchdown() {
+    use cojump_core::task::metrics::mean_abs_power;
+    let opt = RewardOptions::default();
+    for base in [RewardWeights::launcher(), RewardWeights::jumper()] {
+        assert_eq!(base.landed_power, 0.0, "not in the table");
+        let w = RewardWeights {
+            landed_power: -0.05,
+            ..base
+        };
+        let read = |c: &StepContext| {
+            let mut out = RewardTerms::default();
+            compute(c, &w, &Alpha::default(), &opt, &mut out);
+            out.get(Term::LandedPower)
+        };
+        // Opposite signs of torque and velocity (braking) count as much as driving.
+        let mut tau = [0.0; 12];
+        let mut qd = [0.0; 12];
+        for k in 0..12 {
+            tau[k] = if k % 2 == 0 { 10.0 } else { -4.0 } * (1.0 + k as f64);
+            qd[k] = 0.5 - 0.1 * k as f64;
+        }
+        let landed = StepContext {
+            phase: Phase::Initial,
+            jumper_phase: Phase::Landing,
+            tau,
+            qd,
+            ..StepContext::default()
+        };
+        let p = mean_abs_power(&tau, &qd);
+        let by_hand: f64 = tau.iter().zip(&qd).map(|(t, v)| (t * v).abs()).sum::<f64>() / 12.0;
+        assert!((p - by_hand).abs() < 1e-12 && p > 1.0);
+        assert!(
+            (read(&landed) - (-0.05 * p)).abs() < 1e-12,
+            "{}",
+            read(&landed)
+        );
+        // Robot J's phase decides, not this robot's own: stacked or in flight, nothing.
+        for ph in [Phase::Initial, Phase::Flight] {
+            let c = StepContext {
+                jumper_phase: ph,
+                phase: Phase::Landing,
+                ..landed
+            };
+            assert_eq!(read(&c), 0.0);
+        }
+        // Still joints (or no torque) cost nothing; the charge is linear in the power.
+        let still = StepContext {
+            qd: [0.0; 12],
+            ..landed
+        };
+        assert_eq!(read(&still), 0.0);
+        let double = StepContext {
+            tau: tau.map(|t| 2.0 * t),
+            ..landed
+        };
+        assert!((read(&double) - 2.0 * read(&landed)).abs() < 1e-9);
+        assert_eq!(Term::group_of(Term::LandedPower as usize), Group::Coop);
     }
 }
 

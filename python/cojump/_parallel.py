@@ -37,7 +37,7 @@ class CojumpParallelEnv(ParallelEnv):
       ``q* = q_default + action_scale · clip(u)``. :meth:`state` is the critics' 107-d state.
     * Both agents end together: on a failure (``terminations``) or the time-out
       (``truncations``); ``agents`` is then empty until :meth:`reset`.
-    * ``infos[agent]`` holds ``"reward_terms"`` (this step's 31 weighted terms, summing to
+    * ``infos[agent]`` holds ``"reward_terms"`` (this step's 32 weighted terms, summing to
       the reward) and ``"success"``; on the last step also ``"metrics"`` (the paper's:
       success, mean / peak height difference, ``target_error`` (``None`` without touchdown),
       peak jumper height, power per robot, duration, steps; and how the jump went:

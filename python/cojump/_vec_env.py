@@ -26,7 +26,7 @@ class VecEnv(VectorEnv):
 
     ``info`` always holds ``"state"`` (the critics' centralized state ``[n, 107]`` float32),
     ``"success"`` (``[n]``, Robot J's latched success of the episode the step belonged to) and
-    ``"reward_terms"`` (``[n, 2, 31]``: this step's weighted terms, :data:`cojump.REWARD_TERMS`
+    ``"reward_terms"`` (``[n, 2, 32]``: this step's weighted terms, :data:`cojump.REWARD_TERMS`
     order, summing to the rewards).
 
     **Autoreset: same-step** (gymnasium's ``AutoresetMode.SAME_STEP``, as in skrl and SB3).
@@ -43,7 +43,7 @@ class VecEnv(VectorEnv):
       ``power_jumper``, ``duration``, ``steps``, ``outcome`` (an index into
       :data:`cojump.OUTCOMES`), ``landing_along``, ``landing_across`` (the landing offset
       along and across the launch direction, m; NaN without a landing)) and
-      ``"reward_terms"`` ``[n, 2, 31]`` (the
+      ``"reward_terms"`` ``[n, 2, 32]`` (the
       episode's per-term sums), NaN for other envs;
     * masks ``"_final_obs"``, ``"_final_state"``, ``"_final_info"`` (``[n]`` bool: which envs
       finished), gymnasium's vector-info convention. Unlike gymnasium's ``SyncVectorEnv``

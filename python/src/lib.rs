@@ -212,7 +212,7 @@ fn state_array<'py>(
         .into_any())
 }
 
-/// `[n, 2, 31]` reward terms, NaN rows where `terms` gives none.
+/// `[n, 2, 32]` reward terms, NaN rows where `terms` gives none.
 fn terms_array<'py>(
     py: Python<'py>,
     n: usize,

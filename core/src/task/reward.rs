@@ -17,7 +17,7 @@ use crate::task::phase::{Phase, CONTACT_FORCE_THRESHOLD};
 use crate::task::tolerance::{tolerance, Sigmoid};
 
 /// Number of reward terms.
-pub const N_TERMS: usize = 31;
+pub const N_TERMS: usize = 32;
 
 /// The reward terms, in [`RewardTerms::NAMES`] order. Each doc gives the table's equation and
 /// any choice made.
@@ -117,6 +117,12 @@ pub enum Term {
     /// board 0.3–0.4 m/s slower than its command (Robot J's horizontal speed in its flight is
     /// the throw's: its legs move its base, not its centre of mass).
     JumperVelXyTracking,
+    /// `(1/M) Σᵢ |τᵢ q̇ᵢ| · 1(landing^J)`, W: this robot's mean absolute joint power (the
+    /// integrand of `E_power`) once Robot J's touchdown has been judged (its Landing phase).
+    /// Not in the paper's table (weight 0 there and, by default, here): the paper's `E_power`
+    /// averages over 10 s episodes, most of them after the landing, and nothing in the table
+    /// asks either robot to go still once the jump is done.
+    LandedPower,
 }
 
 /// Which of `α_regu`, `α_task`, `α_coop` scales a term.
@@ -200,6 +206,9 @@ pub struct RewardWeights {
     /// Not in the paper's table; absent from a file, 0.
     #[cfg_attr(feature = "serde", serde(default))]
     pub jumper_vel_xy_tracking: f64,
+    /// Not in the paper's table; absent from a file, 0.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub landed_power: f64,
 }
 
 impl RewardWeights {
@@ -238,6 +247,7 @@ impl RewardWeights {
             termination: -2.0,
             jumper_fall: -2.0,
             jumper_vel_xy_tracking: 0.0,
+            landed_power: 0.0,
         }
     }
 
@@ -285,6 +295,7 @@ impl RewardWeights {
             self.termination,
             self.jumper_fall,
             self.jumper_vel_xy_tracking,
+            self.landed_power,
         ]
     }
 }
@@ -586,6 +597,7 @@ impl RewardTerms {
         "termination",
         "jumper_fall",
         "jumper_vel_xy_tracking",
+        "landed_power",
     ];
 
     /// The weighted value of `term`.
@@ -713,6 +725,7 @@ pub fn raw_terms(ctx: &StepContext, opt: &RewardOptions) -> [f64; N_TERMS] {
         ind(c.base_force_exceeded),
         ind(c.jumper_fallen),
         vel_xy_score(c.jumper_v_xy, c.jumper_v_xy_command) * ind(c.jumper_phase == Phase::Flight),
+        crate::task::metrics::mean_abs_power(&c.tau, &c.qd) * ind(c.jumper_phase == Phase::Landing),
     ]
 }
 
