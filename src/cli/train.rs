@@ -264,8 +264,8 @@ outcome_missed_short,outcome_missed_wide,outcome_landed_failed,landing_along,lan
 /// columns, the older column it is read from (`None`: empty). `None` for today's header, and
 /// for one that has a column today's lacks (not a log cojump wrote; left as it is). Older
 /// builds lacked the outcome columns and reward terms added since (`landing_height`,
-/// `jumper_vel_xy_tracking`, `landed_power`), and before every column name was unique, wrote `iteration` and
-/// `episodes` twice (the second: `trainer_iteration`, `rollout_episodes`).
+/// `jumper_vel_xy_tracking`, `landed_power`), and before every column name was unique, wrote
+/// `iteration` and `episodes` twice (the second: `trainer_iteration`, `rollout_episodes`).
 fn older_csv_layout(header: &str) -> Option<Vec<Option<usize>>> {
     let now = csv_header();
     if header == now {

@@ -339,15 +339,18 @@ fn render(
             .y_label_area_size(64)
             .build_cartesian_2d(xr.clone(), yr.clone())
             .map_err(&de)?;
-        let position = quiet_position(
-            &[Layer {
-                series: &refs,
-                y: yr,
-            }],
-            &xr,
-            chart.plotting_area().dim_in_pixel(),
-            labels,
-        );
+        // Only the first panel has a legend.
+        let position = (k == 0).then(|| {
+            quiet_position(
+                &[Layer {
+                    series: &refs,
+                    y: yr,
+                }],
+                &xr,
+                chart.plotting_area().dim_in_pixel(),
+                labels,
+            )
+        });
         let mut mesh = chart.configure_mesh();
         mesh.x_labels(7).x_label_formatter(&sample_label);
         draw_mesh(&mut mesh, ylabel, bottom.then_some("samples"), path)?;
@@ -362,7 +365,7 @@ fn render(
                 });
             }
         }
-        if k == 0 {
+        if let Some(position) = position {
             draw_legend(&mut chart, position, path)?;
         }
     }

@@ -174,20 +174,23 @@ fn draw_episode(replay: &Replay, path: &Path) -> Result<(), CliError> {
         bands.extend(flight.iter().map(|&(a, b)| shade(a, b, TAB10[1])));
         bands.extend(landing.iter().map(|&(a, b)| shade(a, b, TAB10[2])));
         chart.draw_series(bands).map_err(&de)?;
-        let labels: Vec<&str> = lines.iter().map(|l| l.1.as_str()).collect();
-        let position = quiet_position(
-            &[Layer {
-                series: &ys,
-                y: yr.clone(),
-            }],
-            &(0.0..t_end),
-            chart.plotting_area().dim_in_pixel(),
-            &labels,
-        );
+        // Panels of more than four lines (the joint torques) say in their caption which is which.
+        let position = (lines.len() <= 4).then(|| {
+            let labels: Vec<&str> = lines.iter().map(|l| l.1.as_str()).collect();
+            quiet_position(
+                &[Layer {
+                    series: &ys,
+                    y: yr.clone(),
+                }],
+                &(0.0..t_end),
+                chart.plotting_area().dim_in_pixel(),
+                &labels,
+            )
+        });
         let mut mesh = chart.configure_mesh();
         mesh.x_labels(10);
         draw_mesh(&mut mesh, ylabel, last.then_some("time (s)"), path)?;
-        let legend = lines.len() <= 4;
+        let legend = position.is_some();
         for (pts, name, style) in lines {
             let series = chart
                 .draw_series(LineSeries::new(pts, style))
@@ -198,7 +201,7 @@ fn draw_episode(replay: &Replay, path: &Path) -> Result<(), CliError> {
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
             }
         }
-        if legend {
+        if let Some(position) = position {
             draw_legend(&mut chart, position, path)?;
         }
     }
