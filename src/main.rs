@@ -186,6 +186,13 @@ enum Command {
         /// Write replay pages of each seed's first success and first failure into this folder.
         #[arg(long)]
         replay: Option<PathBuf>,
+        /// Evaluate every snapshot of the --checkpoint run (`train --keep-every N`) on the same
+        /// seeds instead: one row each, the best named (score it again on other seeds).
+        #[arg(long, requires = "checkpoint", conflicts_with = "replay")]
+        snapshots: bool,
+        /// With --snapshots: only those from this iteration on.
+        #[arg(long, requires = "snapshots", default_value_t = 0)]
+        snapshots_from: u64,
     },
     /// Train one robot alone with a single-agent baseline (the paper's Table I): Atanassov
     /// et al.'s curriculum-based jumping or OmniNet. Evaluate two such runs together with
@@ -420,6 +427,8 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             backend,
             json,
             replay,
+            snapshots,
+            snapshots_from,
         } => {
             let run = cli::train::EvalRun {
                 backend,
@@ -443,7 +452,11 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
                                 "--config is for baselines; a run's own config.toml is used".into(),
                             ));
                         }
-                        cli::train::eval(&dir, &run)?
+                        if snapshots {
+                            cli::snapshots::eval_snapshots(&dir, snapshots_from, &run)?
+                        } else {
+                            cli::train::eval(&dir, &run)?
+                        }
                     }
                     (None, Some(l), Some(j)) => {
                         cli::baseline::eval_baselines(&l, &j, config.as_deref(), &run)?

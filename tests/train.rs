@@ -51,6 +51,52 @@ fn train_resume_eval_export() {
     );
     let at = |d: &Path| common::eval_small(&["--checkpoint", d.to_str().unwrap()]);
     assert_eq!(at(&snap(2))["over_seeds"], at(&run)["over_seeds"]);
+    // The sweep: one row per snapshot in iteration order, each the snapshot's own evaluation
+    // on the same seeds, its sample count read from it, and the best row the highest rate
+    // (the later of equals).
+    let sweep = common::eval_small(&["--checkpoint", run_s, "--snapshots"]);
+    let rows = sweep["snapshots"].as_array().unwrap();
+    assert_eq!(rows.len(), 2, "{sweep}");
+    for (k, r) in rows.iter().enumerate() {
+        let it = k as u64 + 1;
+        assert_eq!(r["iteration"], it);
+        assert_eq!(r["samples"], it * 8 * 2, "2 envs × 8-step rollouts");
+        assert_eq!(r["over_seeds"], at(&snap(it))["over_seeds"], "iter {it}");
+    }
+    let rate = |r: &Value| r["over_seeds"]["success_rate"]["mean"].as_f64().unwrap();
+    let want = if rate(&rows[0]) > rate(&rows[1]) {
+        0
+    } else {
+        1
+    };
+    assert_eq!(sweep["best"], rows[want]);
+    let later = common::eval_small(&[
+        "--checkpoint",
+        run_s,
+        "--snapshots",
+        "--snapshots-from",
+        "2",
+    ]);
+    assert_eq!(later["snapshots"].as_array().unwrap().len(), 1);
+    assert_eq!(later["snapshots"][0]["iteration"], 2);
+    // No snapshot to sweep: a one-line error naming the folder, nothing printed as a result.
+    for (from, d) in [("3", run.clone()), ("0", snap(1))] {
+        let ds = d.to_str().unwrap();
+        let (code, out, err) = cojump(&[
+            "eval",
+            "--checkpoint",
+            ds,
+            "--snapshots",
+            "--snapshots-from",
+            from,
+            "--json",
+        ]);
+        assert_ne!(code, 0, "{out}");
+        assert!(
+            out.is_empty() && err.contains(&format!("{ds}/snapshots")),
+            "{err}"
+        );
+    }
     for f in [
         "config.toml",
         "checkpoint.safetensors",

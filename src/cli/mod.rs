@@ -62,6 +62,8 @@ pub mod replay;
 #[cfg(feature = "native")]
 pub mod rollout;
 pub mod sim;
+#[cfg(feature = "native")]
+pub mod snapshots;
 pub mod task;
 #[cfg(feature = "native")]
 pub mod train;

@@ -658,7 +658,7 @@ fn load_config(dir: &Path, missing: &str) -> Result<TaskConfig, CliError> {
 }
 
 /// [`load_policies`] and the checkpoint's `extra` value (the env side: curricula, statistics).
-fn load_run(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2], Value), CliError> {
+pub(crate) fn load_run(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2], Value), CliError> {
     let cfg = load_config(dir, "not a run directory (no config.toml)")?;
     let path = dir.join(CHECKPOINT);
     let (pols, extra) = cojump_trainers::checkpoint::read_policies(&path).map_err(|e| {
