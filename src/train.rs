@@ -86,6 +86,14 @@ pub struct EnvCheckpoint {
     pub in_flight: Option<InFlight>,
 }
 
+impl EnvCheckpoint {
+    /// The task parameters of the next resets: those recorded, or (older checkpoints) the
+    /// curricula's.
+    pub fn current_params(&self) -> TaskParams {
+        self.next_params.unwrap_or_else(|| self.curricula.params())
+    }
+}
+
 /// The episodes in flight at a checkpoint, replayed by [`CojumpTraining::restore`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InFlight {

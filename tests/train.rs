@@ -79,6 +79,21 @@ fn train_resume_eval_export() {
     ]);
     assert_eq!(later["snapshots"].as_array().unwrap().len(), 1);
     assert_eq!(later["snapshots"][0]["iteration"], 2);
+    // Refused, nothing on stdout: rows on each snapshot's own stage, flags that do not go
+    // with a sweep.
+    for args in [
+        &["--snapshots", "--stage", "current"][..],
+        &["--snapshots", "--replay", "rp"],
+        &["--snapshots-from", "2"],
+        &["--snapshots", "--policy", "policies/aliengo-go1-base"],
+    ] {
+        let (code, out, err) = cojump(&[&["eval", "--checkpoint", run_s], args].concat());
+        assert_ne!(code, 0, "{args:?}: {out}");
+        assert!(
+            out.is_empty() && err.contains("--"),
+            "{args:?}: {out} {err}"
+        );
+    }
     // No snapshot to sweep: a one-line error naming the folder, nothing printed as a result.
     for (from, d) in [("3", run.clone()), ("0", snap(1))] {
         let ds = d.to_str().unwrap();
@@ -96,6 +111,7 @@ fn train_resume_eval_export() {
             out.is_empty() && err.contains(&format!("{ds}/snapshots")),
             "{err}"
         );
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
     for f in [
         "config.toml",
@@ -139,6 +155,38 @@ fn train_resume_eval_export() {
         4 * 8,
         "batch steps continue across the resume"
     );
+    // The run's checkpoint, newer than its last snapshot, closes the sweep, its iteration
+    // told by progress.json; the evaluation flags reach every row as they reach `eval`.
+    let flags = [
+        "--stage",
+        "initial",
+        "--height",
+        "0.9",
+        "--episode-length",
+        "0.5",
+    ];
+    let sweep = common::eval_small(&[&["--checkpoint", run_s, "--snapshots"], &flags[..]].concat());
+    let rows_s = sweep["snapshots"].as_array().unwrap();
+    let last = rows_s.last().unwrap();
+    assert_eq!(last["iteration"], 4, "{sweep}");
+    assert_eq!(last["samples"], 4 * 8 * 2);
+    assert_eq!(last["snapshot"], run_s);
+    let own = common::eval_small(&[&["--checkpoint", run_s], &flags[..]].concat());
+    for k in ["over_seeds", "task_params", "episode_length"] {
+        assert_eq!(last[k], own[k], "{k}");
+    }
+    assert_eq!(own["task_params"]["target_height_max"], 0.9);
+    assert_eq!(sweep["episode_length"], 0.5);
+    let n = rows_s.len() as f64;
+    let mean = rows_s
+        .iter()
+        .map(|r| r["over_seeds"]["success_rate"]["mean"].as_f64().unwrap())
+        .sum::<f64>()
+        / n;
+    let got = sweep["over_snapshots"]["success_rate"]["mean"]
+        .as_f64()
+        .unwrap();
+    assert!((got - mean).abs() < 1e-12, "{got} against {mean}");
 
     // The outcome columns close each row; on a row with episodes they and the success rate
     // share out the episodes.

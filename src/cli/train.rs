@@ -234,7 +234,7 @@ pub struct TrainArgs {
     pub quiet: bool,
 }
 
-const CHECKPOINT: &str = "checkpoint.safetensors";
+pub(crate) const CHECKPOINT: &str = "checkpoint.safetensors";
 
 fn csv_header() -> String {
     let mut h = String::from(
@@ -658,7 +658,7 @@ fn load_config(dir: &Path, missing: &str) -> Result<TaskConfig, CliError> {
 }
 
 /// [`load_policies`] and the checkpoint's `extra` value (the env side: curricula, statistics).
-pub(crate) fn load_run(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2], Value), CliError> {
+fn load_run(dir: &Path) -> Result<(TaskConfig, [MlpPolicy; 2], Value), CliError> {
     let cfg = load_config(dir, "not a run directory (no config.toml)")?;
     let path = dir.join(CHECKPOINT);
     let (pols, extra) = cojump_trainers::checkpoint::read_policies(&path).map_err(|e| {
@@ -1093,12 +1093,20 @@ pub fn load_run_source(
     ),
     CliError,
 > {
+    let (cfg, pols, ck) = load_run_checkpoint(dir)?;
+    Ok((cfg, pols, ck.current_params()))
+}
+
+/// The config, both actors and the env state (curricula, training statistics) of a run
+/// directory (`config.toml` + checkpoint).
+pub(crate) fn load_run_checkpoint(
+    dir: &Path,
+) -> Result<(TaskConfig, [MlpPolicy; 2], EnvCheckpoint), CliError> {
     let (cfg, pols, extra) = load_run(dir)?;
     let path = dir.join(CHECKPOINT);
     let ck: EnvCheckpoint = serde_json::from_value(extra)
         .map_err(|e| CliError(format!("{}: env state: {e}", path.display())))?;
-    let current = ck.next_params.unwrap_or_else(|| ck.curricula.params());
-    Ok((cfg, pols, current))
+    Ok((cfg, pols, ck))
 }
 
 /// The config, both actors and the curricula's task parameters at the time (when recorded) of
@@ -1197,7 +1205,7 @@ pub fn export(dir: &Path, out: &Path) -> Result<Value, CliError> {
     write_atomic(&cpath, &cfg.to_toml())?;
     files.push(cpath.display().to_string());
     if let Ok(ck) = serde_json::from_value::<EnvCheckpoint>(extra) {
-        let p = ck.next_params.unwrap_or_else(|| ck.curricula.params());
+        let p = ck.current_params();
         let tpath = out.join("task_params.json");
         write_atomic(
             &tpath,
