@@ -468,3 +468,52 @@ fn init_from_starts_a_new_run_from_another_runs_networks() {
     assert_ne!(code, 0);
     assert!(err.contains("cannot be used with"), "{err}");
 }
+
+#[test]
+fn resume_trains_under_the_runs_config() {
+    let d = dir("resume-config");
+    let cfg = common::tiny_config(&d);
+    let run = d.join("run");
+    let run_s = run.to_str().unwrap();
+    let (code, _, err) = common::train(&cfg, &run, &["--iterations", "1", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let edit = |key: &str, value: toml::Value| {
+        let p = run.join("config.toml");
+        let mut t: toml::Table = toml::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+        t["train"]["ppo"]
+            .as_table_mut()
+            .unwrap()
+            .insert(key.into(), value);
+        std::fs::write(&p, toml::to_string(&t).unwrap()).unwrap();
+    };
+    let resume = |to: &str| cojump(&["train", "--resume", run_s, "--iterations", to, "--quiet"]);
+    // An unchanged config resumes without a word about it.
+    let (code, _, err) = resume("2");
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("train.ppo"), "{err}");
+    // A changed key is told once, old → new, and the checkpoint keeps it from there.
+    edit("entropy_coef", toml::Value::Float(0.01));
+    let (code, _, err) = resume("3");
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("train.ppo.entropy_coef: 0 → 0.01"), "{err}");
+    assert_eq!(err.matches("train.ppo").count(), 1, "{err}");
+    let (code, _, err) = resume("4");
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("train.ppo"), "stored at iteration 3: {err}");
+    // A key that shapes the checkpoint is refused in one line naming it; nothing is written.
+    let before = std::fs::read(run.join("checkpoint.safetensors")).unwrap();
+    let rows = csv_rows(&run.join("train.csv")).len();
+    edit("actor_hidden", toml::Value::try_from([8, 8]).unwrap());
+    let (code, out, err) = resume("5");
+    assert_ne!(code, 0, "{out}");
+    assert!(
+        err.contains("train.ppo.actor_hidden") && err.contains("[8,8]"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert_eq!(
+        std::fs::read(run.join("checkpoint.safetensors")).unwrap(),
+        before
+    );
+    assert_eq!(csv_rows(&run.join("train.csv")).len(), rows);
+}

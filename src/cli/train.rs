@@ -219,7 +219,8 @@ pub struct TrainArgs {
     /// 0: none).
     #[arg(long)]
     pub keep_every: Option<u64>,
-    /// Continue the run in this directory.
+    /// Continue the run in this directory, under its config.toml (a changed [train.ppo] key is
+    /// told and holds from here; the algorithm, network sizes and normalisers stay the run's).
     #[arg(long, conflicts_with = "init_from")]
     pub resume: Option<PathBuf>,
     /// Start a new run from another run's networks and normalisers (the paper's
@@ -392,6 +393,79 @@ fn save(trainer: &Trainer, env: &CojumpTraining, dir: &Path) -> Result<(), CliEr
         .map_err(|e| CliError(e.to_string()))
 }
 
+/// The [train.ppo] keys that differ between a checkpoint's stored config and the run's
+/// config.toml, as `train.ppo.KEY: OLD → NEW`; seed and threads are the run's own. A key that
+/// shapes what the checkpoint holds (the algorithm, the network sizes, the normalisers) cannot
+/// change within a run: an error naming it.
+fn ppo_changes(stored: &PpoConfig, want: &PpoConfig) -> Result<Vec<String>, CliError> {
+    const FROZEN: [&str; 5] = [
+        "mode",
+        "actor_hidden",
+        "critic_hidden",
+        "normalize_inputs",
+        "normalize_values",
+    ];
+    // Nested tables (adam) as dotted keys, so a change names its leaf.
+    fn flatten(prefix: &str, v: &Value, out: &mut std::collections::BTreeMap<String, Value>) {
+        match v {
+            Value::Object(m) => {
+                for (k, x) in m {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    flatten(&key, x, out);
+                }
+            }
+            _ => {
+                out.insert(prefix.to_string(), v.clone());
+            }
+        }
+    }
+    // An f32 field goes through JSON as the f64 nearest it; shown as the f32 it was (0.01,
+    // not 0.009999999776482582).
+    fn show(v: &Value) -> String {
+        match v.as_f64() {
+            Some(x) if v.is_f64() && f64::from(x as f32) == x => format!("{}", x as f32),
+            _ => v.to_string(),
+        }
+    }
+    let as_map = |c: &PpoConfig| {
+        let v = serde_json::to_value(c).map_err(|e| CliError(format!("PPO config: {e}")))?;
+        let mut m = std::collections::BTreeMap::new();
+        flatten("", &v, &mut m);
+        Ok::<_, CliError>(m)
+    };
+    let (old, new) = (as_map(stored)?, as_map(want)?);
+    let mut keys: Vec<&String> = old.keys().chain(new.keys()).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    let mut out = Vec::new();
+    for k in keys {
+        if k == "seed" || k == "threads" {
+            continue;
+        }
+        let (a, b) = (
+            old.get(k).unwrap_or(&Value::Null),
+            new.get(k).unwrap_or(&Value::Null),
+        );
+        if a == b {
+            continue;
+        }
+        if FROZEN.contains(&k.as_str()) {
+            return Err(CliError(format!(
+                "train.ppo.{k}: {} in the run's config.toml, {} in its checkpoint; it cannot \
+                 change within a run",
+                show(b),
+                show(a)
+            )));
+        }
+        out.push(format!("train.ppo.{k}: {} → {}", show(a), show(b)));
+    }
+    Ok(out)
+}
+
 /// Runs `cojump train`; returns the final progress record.
 pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
     let (cfg, dir) = match &args.resume {
@@ -429,8 +503,26 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         .map_err(|e| CliError(e.to_string()))?;
     let csv = dir.join("train.csv");
     let mut trainer = if args.resume.is_some() {
-        let (t, extra) = Trainer::from_checkpoint(dir.join(CHECKPOINT), &env, args.threads)
+        let ck_path = dir.join(CHECKPOINT);
+        let (mut t, mut extra) = Trainer::from_checkpoint(&ck_path, &env, args.threads)
             .map_err(|e| CliError(e.to_string()))?;
+        // The run's config.toml holds on a resume — its env and reward keys always did; its
+        // [train.ppo] now too, as rsl_rl and skrl resume under the config of the day. Unchanged,
+        // the resume stays bit for bit; a changed key is told and stored from here on.
+        let mut want = ppo.clone();
+        want.seed = t.config().seed;
+        want.threads = t.config().threads;
+        let changed = ppo_changes(t.config(), &want)?;
+        if !changed.is_empty() {
+            for c in &changed {
+                eprintln!("note: {c} (the run's config.toml over its checkpoint)");
+            }
+            let mut fresh = Trainer::new(want, &env).map_err(|e| CliError(e.to_string()))?;
+            extra = fresh
+                .load(&ck_path)
+                .map_err(|e| CliError(format!("{}: {e}", ck_path.display())))?;
+            t = fresh;
+        }
         let ck: EnvCheckpoint = serde_json::from_value(extra).map_err(|e| {
             CliError(format!(
                 "{}: env state: {e}",
