@@ -477,7 +477,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
         Command::Task { config, toml } => {
             let cfg = load_config(&config)?;
             if toml {
-                print!("{}", cfg.to_toml());
+                cli::write_stdout(format_args!("{}", cfg.to_toml()), false);
                 return Ok(None);
             }
             cli::task::describe(&cfg).map(Some)
@@ -517,7 +517,7 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             let h = cli::rollout::stage_params(&cfg.curriculum, stage)?.target_height_max;
             let (doc, text) = cli::rollout::report(&cfg, policy, &res, h, json);
             if !json {
-                print!("{text}");
+                cli::write_stdout(format_args!("{text}"), false);
                 std::io::Write::flush(&mut std::io::stdout()).ok();
                 eprintln!(
                     "{} episodes, {} batch steps in {:.1} s",
@@ -683,7 +683,7 @@ fn main() -> ExitCode {
     match run(args.command) {
         Ok(out) => {
             if let Some(json) = out {
-                println!("{json}");
+                cli::write_stdout(format_args!("{json}"), true);
             }
             ExitCode::SUCCESS
         }

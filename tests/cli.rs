@@ -418,3 +418,46 @@ fn rollout_is_the_same_at_any_thread_count_and_reports_every_term() {
     assert_eq!(code, 2);
     assert!(err.contains("--policy"), "{err}");
 }
+
+/// Runs the binary with `stdout` as its standard output: its status and stderr.
+fn cojump_to(args: &[&str], stdout: std::process::Stdio) -> (Option<i32>, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cojump"))
+        .args(args)
+        .current_dir(root())
+        .stdout(stdout)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn a_reader_gone_ends_the_command_quietly_and_a_failed_write_in_one_line() {
+    // The pipe's reader is closed before the command starts, so its first write meets a
+    // broken pipe (`cojump task --toml | head -0`): status 0, nothing on stderr — no panic.
+    for args in [
+        &["task", "--toml"][..],
+        &["dynamics", "--urdf", "robots/go1.urdf"],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let (code, err) = cojump_to(args, writer.into());
+        assert_eq!(code, Some(0), "{args:?}: {err}");
+        assert!(err.is_empty(), "{args:?}: {err}");
+    }
+    // Any other write error is a one-line error with status 2.
+    #[cfg(target_os = "linux")]
+    {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let (code, err) = cojump_to(&["task", "--toml"], full.into());
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.starts_with("error: stdout:"), "{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}

@@ -674,7 +674,7 @@ fn print_table(res: &Interleaved, solver: &str, substeps: usize, reps: usize) {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    println!(
+    outln!(
         "solver {solver}, dt {} ms, {substeps} substeps × {reps} repetitions{}",
         DT * 1e3,
         if res.backends.len() > 1 {
@@ -687,7 +687,7 @@ fn print_table(res: &Interleaved, solver: &str, substeps: usize, reps: usize) {
             String::new()
         }
     );
-    println!(
+    outln!(
         "{:<24} {:<8} {:>9} {:>5} {:>6} {:>11} {:>17} {:>7} {:>14}",
         "scene",
         "backend",
@@ -704,7 +704,7 @@ fn print_table(res: &Interleaved, solver: &str, substeps: usize, reps: usize) {
             let r = &res.timings[b][si];
             let ratio = &res.ratios[b][si];
             let (lo, hi) = range(ratio);
-            println!(
+            outln!(
                 "{:<24} {:<8} {:>9.1} {:>5} {:>6.1} {:>11.1} {:>17} {:>7.2} {:>14}",
                 if b == 0 { r.scene } else { "" },
                 name,

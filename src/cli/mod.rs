@@ -32,6 +32,14 @@ macro_rules! with_backend {
     };
 }
 
+/// `println!` for the command's results, through [`write_stdout`]: a reader that has gone
+/// (`cojump eval … | head`) ends the process quietly instead of `println!`'s panic.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::cli::write_stdout(format_args!($($arg)*), true)
+    };
+}
+
 /// Implements `FromStr` for the enum `$ty` of flag `--$flag`'s values, named by the string
 /// literals: any other string is refused with `--$flag must be a, b or c, got "…"`.
 #[cfg(feature = "native")]
@@ -81,6 +89,33 @@ impl fmt::Display for CliError {
 }
 
 impl std::error::Error for CliError {}
+
+/// Writes a result to stdout (and a newline with `newline`), flushed. A reader that has gone
+/// (`| head`) ends the process with status 0 and no message, as a Unix tool ends on SIGPIPE
+/// and ripgrep on a broken pipe — the result was not wanted; `println!` would panic. Any other
+/// write error ends it with status 2 and a one-line error. Files are written to a temporary
+/// and renamed, so ending here leaves nothing half-written.
+pub fn write_stdout(args: fmt::Arguments<'_>, newline: bool) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let res = out
+        .write_fmt(args)
+        .and_then(|()| {
+            if newline {
+                out.write_all(b"\n")
+            } else {
+                Ok(())
+            }
+        })
+        .and_then(|()| out.flush());
+    if let Err(e) = res {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: stdout: {e}");
+        std::process::exit(2);
+    }
+}
 
 /// `names` as a list in a sentence: `a`, `a or b`, `a, b or c`.
 pub fn one_of(names: &[&str]) -> String {

@@ -184,7 +184,7 @@ pub fn eval_snapshots(dir: &Path, from: u64, run: &EvalRun) -> Result<Value, Cli
             // After the first evaluation: a flag the evaluation refuses prints nothing.
             if k == 0 {
                 let (lo, hi) = (src.params.target_height_min, src.params.target_height_max);
-                println!(
+                outln!(
                     "{} (MAPPO, {}), h_tgt {}, {} episodes on {}{seeds}, \
                      deterministic, {} source{}:",
                     src.cfg.name,
@@ -199,13 +199,13 @@ pub fn eval_snapshots(dir: &Path, from: u64, run: &EvalRun) -> Result<Value, Cli
                     n,
                     one(n)
                 );
-                println!(
+                outln!(
                     "| iteration | samples (M) | E_success (%) | E_eps_xy (m) | E_power L (W) | \
                      E_power J (W) |"
                 );
-                println!("|---:|---:|---:|---:|---:|---:|");
+                outln!("|---:|---:|---:|---:|---:|---:|");
             }
-            println!("{}", row(src.iteration, src.samples, &over));
+            outln!("{}", row(src.iteration, src.samples, &over));
         }
         let doc = eval_report(
             json!({
@@ -235,14 +235,14 @@ pub fn eval_snapshots(dir: &Path, from: u64, run: &EvalRun) -> Result<Value, Cli
     let pick = best(&rates);
     if !run.json {
         let s = over(|a| a.success_rate.mean);
-        println!(
+        outln!(
             "mean over the {} row{}: success {}",
             aggs.len(),
             one(aggs.len() as u64),
             s.format(1, 100.0)
         );
         if let Some(i) = pick {
-            println!(
+            outln!(
                 "best on {seeds}: {} ({:.1} %) — the best of {} scores is biased upward; score \
                  it again on other seeds (--first-seed) before quoting it",
                 rows[i]["snapshot"].as_str().unwrap_or_default(),

@@ -1278,9 +1278,9 @@ pub fn eval_report(
         d.extend(src);
     }
     if !as_json {
-        println!("{}", Aggregate::table_header());
-        println!("{}", over.table_row(row, params.target_height_max));
-        println!("{}", over.outcome_line());
+        outln!("{}", Aggregate::table_header());
+        outln!("{}", over.table_row(row, params.target_height_max));
+        outln!("{}", over.outcome_line());
     }
     doc
 }
