@@ -518,7 +518,6 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             let (doc, text) = cli::rollout::report(&cfg, policy, &res, h, json);
             if !json {
                 cli::write_stdout(format_args!("{text}"), false);
-                std::io::Write::flush(&mut std::io::stdout()).ok();
                 eprintln!(
                     "{} episodes, {} batch steps in {:.1} s",
                     res.episodes.len(),

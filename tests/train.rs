@@ -475,9 +475,13 @@ fn resume_trains_under_the_runs_config() {
     let cfg = common::tiny_config(&d);
     let run = d.join("run");
     let run_s = run.to_str().unwrap();
-    let (code, _, err) = common::train(&cfg, &run, &["--iterations", "1", "--quiet"]);
+    let (code, _, err) = common::train(
+        &cfg,
+        &run,
+        &["--iterations", "1", "--quiet", "--keep-every", "1"],
+    );
     assert_eq!(code, 0, "{err}");
-    let edit = |key: &str, value: toml::Value| {
+    let edit = |run: &Path, key: &str, value: toml::Value| {
         let p = run.join("config.toml");
         let mut t: toml::Table = toml::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
         t["train"]["ppo"]
@@ -486,25 +490,54 @@ fn resume_trains_under_the_runs_config() {
             .insert(key.into(), value);
         std::fs::write(&p, toml::to_string(&t).unwrap()).unwrap();
     };
-    let resume = |to: &str| cojump(&["train", "--resume", run_s, "--iterations", to, "--quiet"]);
+    let resume = |run: &Path, to: &str| {
+        cojump(&[
+            "train",
+            "--resume",
+            run.to_str().unwrap(),
+            "--iterations",
+            to,
+            "--quiet",
+        ])
+    };
     // An unchanged config resumes without a word about it.
-    let (code, _, err) = resume("2");
+    let (code, _, err) = resume(&run, "2");
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("train.ppo"), "{err}");
     // A changed key is told once, old → new, and the checkpoint keeps it from there.
-    edit("entropy_coef", toml::Value::Float(0.01));
-    let (code, _, err) = resume("3");
+    edit(&run, "entropy_coef", toml::Value::Float(0.01));
+    let (code, _, err) = resume(&run, "3");
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("train.ppo.entropy_coef: 0 → 0.01"), "{err}");
     assert_eq!(err.matches("train.ppo").count(), 1, "{err}");
-    let (code, _, err) = resume("4");
+    let (code, _, err) = resume(&run, "4");
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("train.ppo"), "stored at iteration 3: {err}");
+    // A new learning rate takes over from the run's adapted one: with one epoch, the KL rule
+    // moves it once, by lr_factor 1.5 at most, in the first iteration after the resume.
+    edit(&run, "learning_rate", toml::Value::Float(0.003));
+    edit(&run, "epochs", toml::Value::Integer(1));
+    let (code, _, err) = resume(&run, "5");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("learning_rate: 0.0005 → 0.003") && err.contains("epochs: 8 → 1"),
+        "{err}"
+    );
+    let rows = csv_rows(&run.join("train.csv"));
+    let header: Vec<&str> = rows[0].split(',').collect();
+    let col = header.iter().position(|h| *h == "agent0_lr").unwrap();
+    let lr: f64 = rows[5].split(',').nth(col).unwrap().parse().unwrap();
+    assert!(
+        [0.002, 0.003, 0.0045]
+            .iter()
+            .any(|x| ((lr - x) / x).abs() < 1e-9),
+        "lr {lr} at iteration 5"
+    );
     // A key that shapes the checkpoint is refused in one line naming it; nothing is written.
     let before = std::fs::read(run.join("checkpoint.safetensors")).unwrap();
-    let rows = csv_rows(&run.join("train.csv")).len();
-    edit("actor_hidden", toml::Value::try_from([8, 8]).unwrap());
-    let (code, out, err) = resume("5");
+    let n_rows = rows.len();
+    edit(&run, "actor_hidden", toml::Value::try_from([8, 8]).unwrap());
+    let (code, out, err) = resume(&run, "6");
     assert_ne!(code, 0, "{out}");
     assert!(
         err.contains("train.ppo.actor_hidden") && err.contains("[8,8]"),
@@ -515,5 +548,43 @@ fn resume_trains_under_the_runs_config() {
         std::fs::read(run.join("checkpoint.safetensors")).unwrap(),
         before
     );
-    assert_eq!(csv_rows(&run.join("train.csv")).len(), rows);
+    assert_eq!(csv_rows(&run.join("train.csv")).len(), n_rows);
+    // Seed and threads are the command line's; --envs and --network the run's own.
+    for (key, v) in [("seed", 4), ("threads", 2)] {
+        let c = d.join(format!("{key}.toml"));
+        std::fs::write(&c, format!("{TINY}{key} = {v}\n")).unwrap();
+        let (code, _, err) = common::train(&c, &d.join(key), &["--iterations", "1"]);
+        assert_ne!(code, 0);
+        assert!(err.contains(&format!("train.ppo.{key}")), "{err}");
+    }
+    for flag in [&["--envs", "3"][..], &["--network", "cpu"]] {
+        let (code, _, err) = cojump(&[&["train", "--resume", run_s], flag].concat());
+        assert_ne!(code, 0);
+        assert!(err.contains("cannot be used with"), "{flag:?}: {err}");
+    }
+    // A run begun with --network over [train.ppo]'s sizes resumes (its config says them).
+    let net = d.join("net");
+    let (code, _, err) = common::train(&cfg, &net, &["--iterations", "1", "--network", "cpu"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = resume(&net, "2");
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("train.ppo"), "{err}");
+    // A branch: a snapshot folder copied out, edited and resumed gets a log with its header.
+    let branch = d.join("branch");
+    std::fs::create_dir_all(&branch).unwrap();
+    for f in ["config.toml", "checkpoint.safetensors"] {
+        std::fs::copy(
+            run.join("snapshots").join("iter-000001").join(f),
+            branch.join(f),
+        )
+        .unwrap();
+    }
+    edit(&branch, "entropy_coef", toml::Value::Float(0.02));
+    let (code, _, err) = resume(&branch, "2");
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("entropy_coef: 0 → 0.02"), "{err}");
+    let rows = csv_rows(&branch.join("train.csv"));
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert_eq!(rows[0], csv_rows(&run.join("train.csv"))[0]);
+    assert!(rows[1].starts_with("2,"), "{}", rows[1]);
 }

@@ -90,7 +90,8 @@ impl fmt::Display for CliError {
 
 impl std::error::Error for CliError {}
 
-/// Writes a result to stdout (and a newline with `newline`), flushed. A reader that has gone
+/// Writes a result to stdout (and a newline with `newline`), flushed — for the command-line
+/// tool only: it may end the process. A reader that has gone
 /// (`| head`) ends the process with status 0 and no message, as a Unix tool ends on SIGPIPE
 /// and ripgrep on a broken pipe — the result was not wanted; `println!` would panic. Any other
 /// write error ends it with status 2 and a one-line error. Files are written to a temporary

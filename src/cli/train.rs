@@ -116,6 +116,16 @@ impl TrainSettings {
 
     /// Reads `cfg.train`, checking every key.
     pub fn from_config(cfg: &TaskConfig) -> Result<(Self, PpoConfig), CliError> {
+        Self::from_config_over(cfg, &PpoConfig::default())
+    }
+
+    /// [`TrainSettings::from_config`] with the PPO keys that `[train.ppo]` leaves out taken from
+    /// `base` instead of the defaults: a resumed run's stored config, so that a later build's
+    /// change of a default does not reach a run begun before it.
+    pub fn from_config_over(
+        cfg: &TaskConfig,
+        base: &PpoConfig,
+    ) -> Result<(Self, PpoConfig), CliError> {
         let s: TrainSettings =
             serde_path_to_error::deserialize(toml::Value::Table(cfg.train.clone()))
                 .map_err(|e| CliError(format!("train.{}: {}", e.path(), e.inner().message())))?;
@@ -125,8 +135,7 @@ impl TrainSettings {
             ));
         }
         let mut base: toml::Table = toml::from_str(
-            &toml::to_string(&PpoConfig::default())
-                .map_err(|e| CliError(format!("PPO defaults: {e}")))?,
+            &toml::to_string(base).map_err(|e| CliError(format!("PPO defaults: {e}")))?,
         )
         .map_err(|e| CliError(format!("PPO defaults: {e}")))?;
         // PpoConfig itself accepts unknown keys; a typo must not silently train defaults. The
@@ -140,6 +149,14 @@ impl TrainSettings {
                 "train.ppo.{k}: unknown field `{k}`, expected one of {}",
                 known.join(", ")
             )));
+        }
+        // Chosen on the command line, not in a file: a config's value would be overwritten.
+        for (k, flag) in [("seed", "--seed"), ("threads", "--threads")] {
+            if s.ppo.contains_key(k) {
+                return Err(CliError(format!(
+                    "train.ppo.{k}: set by `cojump train {flag}`, not by the config"
+                )));
+            }
         }
         crate::config::merge(&mut base, s.ppo.clone());
         let mut ppo: PpoConfig = serde_path_to_error::deserialize(toml::Value::Table(base))
@@ -199,12 +216,12 @@ pub struct TrainArgs {
     /// Physics backend.
     #[arg(long, default_value = "native")]
     pub backend: String,
-    /// Parallel envs (overrides train.envs).
-    #[arg(long)]
+    /// Parallel envs (overrides train.envs; a resumed run keeps its own).
+    #[arg(long, conflicts_with = "resume")]
     pub envs: Option<usize>,
     /// Network sizes: paper ([512, 512, 256, 128]), cpu ([256, 128, 64]) or custom
-    /// (train.ppo.*_hidden); overrides train.network.
-    #[arg(long)]
+    /// (train.ppo.*_hidden); overrides train.network (a resumed run keeps its own).
+    #[arg(long, conflicts_with = "resume")]
     pub network: Option<Network>,
     /// Threads for the envs and the matmuls.
     #[arg(long, default_value_t = 2)]
@@ -219,8 +236,9 @@ pub struct TrainArgs {
     /// 0: none).
     #[arg(long)]
     pub keep_every: Option<u64>,
-    /// Continue the run in this directory, under its config.toml (a changed [train.ppo] key is
-    /// told and holds from here; the algorithm, network sizes and normalisers stay the run's).
+    /// Continue the run in this directory, under its config.toml (a [train.ppo] key changed
+    /// there is told and holds from here; the algorithm, network sizes and normalisers cannot
+    /// change).
     #[arg(long, conflicts_with = "init_from")]
     pub resume: Option<PathBuf>,
     /// Start a new run from another run's networks and normalisers (the paper's
@@ -321,7 +339,10 @@ fn append_line(path: &Path, line: &str) -> Result<(), CliError> {
 fn truncate_csv(path: &Path, iteration: u64) -> Result<(), CliError> {
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        // A run branched from a snapshot folder (config and checkpoint only): a new log.
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return write_atomic(path, &format!("{}\n", csv_header()));
+        }
         Err(e) => return Err(CliError(format!("{}: {e}", path.display()))),
     };
     let mut lines = text.lines();
@@ -394,10 +415,11 @@ fn save(trainer: &Trainer, env: &CojumpTraining, dir: &Path) -> Result<(), CliEr
 }
 
 /// The [train.ppo] keys that differ between a checkpoint's stored config and the run's
-/// config.toml, as `train.ppo.KEY: OLD → NEW`; seed and threads are the run's own. A key that
+/// config.toml, each with its line `train.ppo.KEY: OLD → NEW`; seed and threads are the run's
+/// own. A key that
 /// shapes what the checkpoint holds (the algorithm, the network sizes, the normalisers) cannot
 /// change within a run: an error naming it.
-fn ppo_changes(stored: &PpoConfig, want: &PpoConfig) -> Result<Vec<String>, CliError> {
+fn ppo_changes(stored: &PpoConfig, want: &PpoConfig) -> Result<Vec<(String, String)>, CliError> {
     const FROZEN: [&str; 5] = [
         "mode",
         "actor_hidden",
@@ -461,7 +483,16 @@ fn ppo_changes(stored: &PpoConfig, want: &PpoConfig) -> Result<Vec<String>, CliE
                 show(a)
             )));
         }
-        out.push(format!("train.ppo.{k}: {} → {}", show(a), show(b)));
+        // The log-stds are the run's own after its start.
+        let inert = if k == "initial_log_std" {
+            " (no effect: the log-stds are the checkpoint's)"
+        } else {
+            ""
+        };
+        out.push((
+            k.clone(),
+            format!("train.ppo.{k}: {} → {}{inert}", show(a), show(b)),
+        ));
     }
     Ok(out)
 }
@@ -506,21 +537,29 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         let ck_path = dir.join(CHECKPOINT);
         let (mut t, mut extra) = Trainer::from_checkpoint(&ck_path, &env, args.threads)
             .map_err(|e| CliError(e.to_string()))?;
-        // The run's config.toml holds on a resume — its env and reward keys always did; its
-        // [train.ppo] now too, as rsl_rl and skrl resume under the config of the day. Unchanged,
-        // the resume stays bit for bit; a changed key is told and stored from here on.
-        let mut want = ppo.clone();
+        // The run's config.toml holds on a resume — its env and reward keys always did; the
+        // keys its [train.ppo] writes out now too (the others stay the checkpoint's), as
+        // rsl_rl and skrl resume under the config of the day. Unchanged, the resume stays bit
+        // for bit; a changed key is told and stored from here on.
+        let mut want = TrainSettings::from_config_over(&cfg, t.config())?.1;
         want.seed = t.config().seed;
         want.threads = t.config().threads;
         let changed = ppo_changes(t.config(), &want)?;
         if !changed.is_empty() {
-            for c in &changed {
-                eprintln!("note: {c} (the run's config.toml over its checkpoint)");
-            }
-            let mut fresh = Trainer::new(want, &env).map_err(|e| CliError(e.to_string()))?;
+            let mut fresh =
+                Trainer::new(want.clone(), &env).map_err(|e| CliError(e.to_string()))?;
             extra = fresh
                 .load(&ck_path)
                 .map_err(|e| CliError(format!("{}: {e}", ck_path.display())))?;
+            // A new starting rate is asked for, or a fixed one: the run's adapted rate gives
+            // way to it.
+            let rate = |k: &str| changed.iter().any(|(key, _)| key == k);
+            if rate("learning_rate") || (rate("kl_threshold") && want.kl_threshold.is_none()) {
+                fresh.set_learning_rate(want.learning_rate);
+            }
+            for (_, line) in &changed {
+                eprintln!("note: {line} (the run's config.toml over its checkpoint)");
+            }
             t = fresh;
         }
         let ck: EnvCheckpoint = serde_json::from_value(extra).map_err(|e| {
@@ -561,6 +600,18 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
                 toml::Value::try_from(settings.network)
                     .map_err(|e| CliError(format!("train.network: {e}")))?,
             );
+            // The flag won over [train.ppo]'s sizes; the file says so, for a resume to read.
+            let sizes = |h: &[usize]| {
+                toml::Value::Array(h.iter().map(|&n| toml::Value::Integer(n as i64)).collect())
+            };
+            let ppo_table = resolved
+                .train
+                .entry("ppo")
+                .or_insert(toml::Value::Table(toml::Table::new()));
+            if let Some(t) = ppo_table.as_table_mut() {
+                t.insert("actor_hidden".into(), sizes(&ppo.actor_hidden));
+                t.insert("critic_hidden".into(), sizes(&ppo.critic_hidden));
+            }
         }
         write_atomic(&dir.join("config.toml"), &resolved.to_toml())?;
         write_atomic(&csv, &format!("{}\n", csv_header()))?;

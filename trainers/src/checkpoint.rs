@@ -11,7 +11,8 @@
 //! [`crate::mlp`]'s flat one). `safetensors`' own readers (Python included) open it.
 //!
 //! [`Trainer::load`] continues a run bit-for-bit: same seed, same config, same env state →
-//! the same parameters and statistics as an uninterrupted run. It refuses a truncated file,
+//! the same parameters and statistics as an uninterrupted run (a trainer built with other
+//! hyper-parameters continues under those). It refuses a truncated file,
 //! a corrupt one (parse failure or checksum mismatch), and one made for another mode,
 //! network or env size, naming the field.
 
@@ -221,8 +222,9 @@ impl Trainer {
 
     /// Loads a checkpoint into this trainer (built with the same mode, network sizes and env
     /// sizes) and returns its `extra` value. Hyper-parameters of this trainer's config (lr
-    /// schedule, epochs, …) stay as constructed; the learned state, scalers, optimiser,
-    /// learning rates, RNG and counters come from the file. Nothing is changed on error.
+    /// schedule, epochs, the scalers' clamps, …) stay as constructed; the learned state, the
+    /// scalers' statistics, optimiser, learning rates (clamped to this config's
+    /// `[lr_min, lr_max]`), RNG and counters come from the file. Nothing is changed on error.
     ///
     /// # Errors
     /// [`CheckpointError::Truncated`], [`CheckpointError::Corrupt`] (parse failure, missing
@@ -270,7 +272,8 @@ impl Trainer {
 
     /// Starts this (fresh) trainer from another run's networks — the paper's fine-tuning
     /// protocol (a new robot, the same observation and action sizes): actors, critics, log-stds
-    /// and the observation, state and value scalers come from the checkpoint; the optimiser
+    /// and the observation, state and value scalers' statistics come from the checkpoint (their
+    /// clamps are this trainer's config's); the optimiser
     /// state, learning rates, counters and RNG stay this trainer's own (a new run). The
     /// checkpoint's env count may differ.
     ///
@@ -465,16 +468,21 @@ impl Trainer {
             ag.adam_log_std.m = lm;
             ag.adam_log_std.v = lv;
             [ag.adam_actor.t, ag.adam_critic.t, ag.adam_log_std.t] = am.adam_t;
-            ag.lr = am.lr;
+            // The clamps and the rate's bounds are this trainer's config's (equal to the
+            // file's on a plain resume): a run resumed under new settings runs under them.
+            ag.lr = am.lr.clamp(self.config.lr_min, self.config.lr_max);
             ag.obs_scaler = am.obs_scaler;
+            ag.obs_scaler.clip = self.config.scaler_clip;
             ag.obs_scaler.refresh();
             ag.value_scaler = am.value_scaler;
+            ag.value_scaler.clip = self.config.value_scaler_clip;
             ag.value_scaler.refresh();
             if !policy_only {
                 ag.ep_ret = am.ep_ret;
             }
         }
         self.state_scaler = meta.state_scaler;
+        self.state_scaler.clip = self.config.scaler_clip;
         self.state_scaler.refresh();
         self.rng = rng;
         self.iteration = meta.iteration;

@@ -396,6 +396,15 @@ impl Trainer {
         &self.config
     }
 
+    /// Sets every agent's learning rate to `lr`, clamped to `[lr_min, lr_max]` (a run resumed
+    /// under a new `learning_rate`: the KL rule adapts from there; without it, it stays).
+    pub fn set_learning_rate(&mut self, lr: f64) {
+        let lr = lr.clamp(self.config.lr_min, self.config.lr_max);
+        for ag in &mut self.agents {
+            ag.lr = lr;
+        }
+    }
+
     /// The sizes the trainer was built for.
     pub fn dims(&self) -> &EnvDims {
         &self.dims

@@ -97,6 +97,50 @@ fn resume_is_bit_exact() {
 }
 
 #[test]
+fn a_trainer_of_other_settings_continues_under_its_own() {
+    let dir = tmpdir("other-settings");
+    let path = dir.join("ckpt.safetensors");
+    let mut env = PointEnv::new(8, 2, 12, 4);
+    let mut a = Trainer::new(config(Mode::Mappo), &env).unwrap();
+    for _ in 0..3 {
+        a.iterate(&mut env).unwrap();
+    }
+    a.save(&path, &serde_json::json!({})).unwrap();
+    let lr = a.agents().iter().map(|g| g.lr).fold(0.0, f64::max);
+    // Bounds above every stored rate: each is clamped into them; the scalers keep their
+    // statistics under this trainer's clamps.
+    let (lo, hi) = (lr * 2.0, lr * 4.0);
+    let other = PpoConfig {
+        scaler_clip: 3.0,
+        value_scaler_clip: 7.0,
+        lr_min: lo,
+        lr_max: hi,
+        learning_rate: lo,
+        ..config(Mode::Mappo)
+    };
+    let mut b = Trainer::new(other, &env).unwrap();
+    b.load(&path).unwrap();
+    for (x, y) in a.agents().iter().zip(b.agents()) {
+        assert_eq!(y.lr, lo);
+        assert_eq!((y.obs_scaler.clip, y.value_scaler.clip), (3.0, 7.0));
+        assert_eq!(x.obs_scaler.mean, y.obs_scaler.mean);
+        assert_eq!(x.value_scaler.var, y.value_scaler.var);
+    }
+    assert_eq!(b.state_scaler().clip, 3.0);
+    assert_eq!(b.state_scaler().mean, a.state_scaler().mean);
+    b.set_learning_rate(hi * 10.0);
+    assert!(b.agents().iter().all(|g| g.lr == hi));
+    // The same settings: everything as saved.
+    let mut c = Trainer::new(config(Mode::Mappo), &env).unwrap();
+    c.load(&path).unwrap();
+    for (x, y) in a.agents().iter().zip(c.agents()) {
+        assert_eq!(x.lr, y.lr);
+        assert_eq!(x.obs_scaler.clip, y.obs_scaler.clip);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn two_threads_give_the_one_thread_run() {
     // 64 envs × 32 steps in 2 minibatches: 1 024-row minibatches, where a weight-gradient GEMM
     // split over two threads would round differently.

@@ -421,7 +421,7 @@ fn print_tables(
     bare_rates: &[(String, f64)],
     memory: Option<Memory>,
 ) {
-    println!(
+    outln!(
         "MAPPO loop: {}, backend {}, network {} {:?}, {} envs × rollout {}, {} timed iterations \
          (+1 warm-up)",
         args.config,
@@ -432,16 +432,23 @@ fn print_tables(
         ppo.rollout,
         args.iterations
     );
-    println!(
+    outln!(
         "{:>7} {:>10} {:>15} {:>15} {:>15} {:>15} {:>13} {:>8}",
-        "threads", "samples/s", "physics", "task", "inference", "update", "other", "× first"
+        "threads",
+        "samples/s",
+        "physics",
+        "task",
+        "inference",
+        "update",
+        "other",
+        "× first"
     );
     let first = loops[0].samples_per_s();
     for t in loops {
         let s = t.split_s();
         let f = t.fractions();
         let cell = |i: usize| format!("{:.0} % ({:.2} s)", 100.0 * f[i], s[i]);
-        println!(
+        outln!(
             "{:>7} {:>10.0} {:>15} {:>15} {:>15} {:>15} {:>13} {:>8.2}",
             t.threads,
             t.samples_per_s(),
@@ -453,7 +460,7 @@ fn print_tables(
             t.samples_per_s() / first
         );
     }
-    println!(
+    outln!(
         "bare physics, {} ({} substeps × {} reps, 4 substeps per env step, one world, one \
          thread):",
         super::RANDOM_SCENE,
@@ -462,7 +469,7 @@ fn print_tables(
     );
     for (b, (name, rate)) in bare_rates.iter().enumerate() {
         let t = &bare.timings[b][0];
-        println!(
+        outln!(
             "  {name:<8} {:.1} µs/substep ({:.1}–{:.1}), {:.1} contacts (max {}), {:.0} env \
              steps/s; loop ÷ this: {}",
             t.us_per_substep,
@@ -479,7 +486,7 @@ fn print_tables(
         );
     }
     match memory {
-        Some(m) => println!(
+        Some(m) => outln!(
             "memory: {:.1} KiB per env ({:.1} KiB VecEnv + {:.1} KiB training wrapper and reset; \
              live heap, counting allocator); trainer {:.1} MiB",
             m.bytes_per_env() / 1024.0,
@@ -487,7 +494,7 @@ fn print_tables(
             m.training_env as f64 / m.envs as f64 / 1024.0,
             m.trainer as f64 / (1024.0 * 1024.0)
         ),
-        None => println!("memory: not measured (no counting allocator in this process)"),
+        None => outln!("memory: not measured (no counting allocator in this process)"),
     }
 }
 
