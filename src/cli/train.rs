@@ -135,9 +135,9 @@ impl TrainSettings {
             ));
         }
         let mut base: toml::Table = toml::from_str(
-            &toml::to_string(base).map_err(|e| CliError(format!("PPO defaults: {e}")))?,
+            &toml::to_string(base).map_err(|e| CliError(format!("PPO base config: {e}")))?,
         )
-        .map_err(|e| CliError(format!("PPO defaults: {e}")))?;
+        .map_err(|e| CliError(format!("PPO base config: {e}")))?;
         // PpoConfig itself accepts unknown keys; a typo must not silently train defaults. The
         // known keys are the struct's own fields (a field whose default is `None` is absent
         // from the serialised defaults).
@@ -416,9 +416,8 @@ fn save(trainer: &Trainer, env: &CojumpTraining, dir: &Path) -> Result<(), CliEr
 
 /// The [train.ppo] keys that differ between a checkpoint's stored config and the run's
 /// config.toml, each with its line `train.ppo.KEY: OLD → NEW`; seed and threads are the run's
-/// own. A key that
-/// shapes what the checkpoint holds (the algorithm, the network sizes, the normalisers) cannot
-/// change within a run: an error naming it.
+/// own. A key that shapes what the checkpoint holds (the algorithm, the network sizes, the
+/// normalisers) cannot change within a run: an error naming it.
 fn ppo_changes(stored: &PpoConfig, want: &PpoConfig) -> Result<Vec<(String, String)>, CliError> {
     const FROZEN: [&str; 5] = [
         "mode",
@@ -551,10 +550,9 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
             extra = fresh
                 .load(&ck_path)
                 .map_err(|e| CliError(format!("{}: {e}", ck_path.display())))?;
-            // A new starting rate is asked for, or a fixed one: the run's adapted rate gives
-            // way to it.
-            let rate = |k: &str| changed.iter().any(|(key, _)| key == k);
-            if rate("learning_rate") || (rate("kl_threshold") && want.kl_threshold.is_none()) {
+            // A new starting rate is asked for: the run's adapted rate gives way to it. (A
+            // key left out keeps the checkpoint's value, so TOML cannot unset kl_threshold.)
+            if changed.iter().any(|(k, _)| k == "learning_rate") {
                 fresh.set_learning_rate(want.learning_rate);
             }
             for (_, line) in &changed {
