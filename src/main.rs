@@ -398,11 +398,11 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             let mut sim = make(&prep.scene)?;
             let traj = cli::sim::simulate(sim.as_mut(), &prep, seconds)?;
             cli::sim::write_atomic(&out, &traj.to_string())?;
-            eprintln!(
+            cli::write_stderr(format_args!(
                 "wrote {} ({} samples)",
                 out.display(),
                 traj["time"].as_array().map_or(0, |t| t.len())
-            );
+            ));
             Ok(None)
         }
         Command::Train(args) => {
@@ -518,12 +518,12 @@ fn run(command: Command) -> Result<Option<serde_json::Value>, CliError> {
             let (doc, text) = cli::rollout::report(&cfg, policy, &res, h, json);
             if !json {
                 cli::write_stdout(format_args!("{text}"), false);
-                eprintln!(
+                cli::write_stderr(format_args!(
                     "{} episodes, {} batch steps in {:.1} s",
                     res.episodes.len(),
                     res.batch_steps,
                     started.elapsed().as_secs_f64()
-                );
+                ));
             }
             Ok(doc)
         }
@@ -687,7 +687,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            cli::write_stderr(format_args!("error: {e}"));
             ExitCode::from(2)
         }
     }

@@ -74,6 +74,6 @@ pub fn load_file(path: &Path) -> Result<Model, CoreError> {
 /// Prints a model's load warnings on stderr, one line each.
 pub fn print_warnings(path: &Path, model: &Model) {
     for w in &model.warnings {
-        eprintln!("warning: {}: {w}", path.display());
+        crate::cli::write_stderr(format_args!("warning: {}: {w}", path.display()));
     }
 }

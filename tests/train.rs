@@ -588,3 +588,44 @@ fn resume_trains_under_the_runs_config() {
     assert_eq!(rows[0], csv_rows(&run.join("train.csv"))[0]);
     assert!(rows[1].starts_with("2,"), "{}", rows[1]);
 }
+
+#[test]
+fn a_closed_stderr_does_not_end_a_training_run() {
+    // `cojump train … 2>&1 | head` once `head` has gone: the progress lines meet a broken
+    // pipe. The run goes on and finishes as it would have (`eprintln!` panicked at its first
+    // line, status 101, no checkpoint).
+    let d = dir("closed-stderr");
+    let cfg = common::tiny_config(&d);
+    let run = d.join("run");
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cojump"))
+        .args(["train", "--config", cfg.to_str().unwrap()])
+        .args(["--out", run.to_str().unwrap(), "--iterations", "2"])
+        .args(["--threads", "1", "--seed", "3"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(writer)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(run.join("checkpoint.safetensors").is_file());
+    assert_eq!(
+        csv_rows(&run.join("train.csv")).len(),
+        3,
+        "header and two rows"
+    );
+    // The run is the one a listened-to run is: the same seed, the same rows.
+    let heard = d.join("heard");
+    let (code, _, err) = common::train(&cfg, &heard, &["--iterations", "2", "--seed", "3"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("it 2/2"), "{err}");
+    let rows = |r: &Path| -> Vec<String> {
+        // The first twelve columns: the counts, success, heights, errors and powers (the
+        // wall-clock columns differ by run).
+        csv_rows(&r.join("train.csv"))
+            .iter()
+            .map(|l| l.split(',').take(12).collect::<Vec<_>>().join(","))
+            .collect()
+    };
+    assert_eq!(rows(&run), rows(&heard));
+}

@@ -218,7 +218,7 @@ pub fn train_baseline(args: &BaselineArgs) -> Result<Value, CliError> {
         );
         writeln!(csv, "{row}").map_err(|e| CliError(format!("{}: {e}", csv_path.display())))?;
         if !args.quiet {
-            eprintln!(
+            errln!(
                 "[{} {}] it {:>5}/{}  {:>6.0} samples/s  stage {}  success {:.2}  rise {:.3} m  \
                  flights {:.2}",
                 method.name(),
@@ -241,7 +241,7 @@ pub fn train_baseline(args: &BaselineArgs) -> Result<Value, CliError> {
         }
     }
     save(&trainer, env.stage())?;
-    eprintln!(
+    errln!(
         "saved {} and {} ({:.0} s)",
         dir.join(CHECKPOINT).display(),
         dir.join(POLICY).display(),

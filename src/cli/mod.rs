@@ -40,6 +40,14 @@ macro_rules! outln {
     };
 }
 
+/// `eprintln!` for progress, notes and warnings, through [`write_stderr`]: a stderr that
+/// cannot be written does not end the command.
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        $crate::cli::write_stderr(format_args!($($arg)*))
+    };
+}
+
 /// Implements `FromStr` for the enum `$ty` of flag `--$flag`'s values, named by the string
 /// literals: any other string is refused with `--$flag must be a, b or c, got "…"`.
 #[cfg(feature = "native")]
@@ -113,9 +121,21 @@ pub fn write_stdout(args: fmt::Arguments<'_>, newline: bool) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
             std::process::exit(0);
         }
-        eprintln!("error: stdout: {e}");
+        write_stderr(format_args!("error: stdout: {e}"));
         std::process::exit(2);
     }
+}
+
+/// Writes a line of progress, a note, a warning or an error to stderr, and drops it when
+/// stderr cannot be written (`cojump train 2>&1 | head` once `head` has gone, a closed
+/// terminal). Where `eprintln!` would panic, this keeps a training run going: its record is
+/// `train.csv` and its checkpoints, not the progress lines, and a reader that stopped reading
+/// them did not ask for the run to end (`kill -INT` does, with a checkpoint).
+pub fn write_stderr(args: fmt::Arguments<'_>) {
+    use std::io::Write;
+    let mut err = std::io::stderr().lock();
+    // Ignored on purpose: there is nowhere left to report a failure to write the report.
+    let _ = err.write_fmt(args).and_then(|()| err.write_all(b"\n"));
 }
 
 /// `names` as a list in a sentence: `a`, `a or b`, `a, b or c`.

@@ -333,7 +333,7 @@ pub fn write_replays(
             if p.success { "success" } else { "failure" }
         ));
         write_atomic(&path, &html)?;
-        eprintln!("wrote {}", path.display());
+        errln!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -56,7 +56,7 @@ pub fn list(dir: &Path, from: u64) -> Result<Vec<(u64, PathBuf)>, CliError> {
             continue;
         }
         if !entry.path().join(CHECKPOINT).is_file() {
-            eprintln!(
+            errln!(
                 "note: {}: no {CHECKPOINT} (being written, or cut short), skipped",
                 entry.path().display()
             );

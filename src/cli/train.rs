@@ -380,7 +380,7 @@ fn truncate_csv(path: &Path, iteration: u64) -> Result<(), CliError> {
         }
     }
     if dropped > 0 {
-        eprintln!(
+        errln!(
             "note: {}: {dropped} rows after the checkpoint's iteration {iteration} dropped",
             path.display()
         );
@@ -556,7 +556,7 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
                 fresh.set_learning_rate(want.learning_rate);
             }
             for (_, line) in &changed {
-                eprintln!("note: {line} (the run's config.toml over its checkpoint)");
+                errln!("note: {line} (the run's config.toml over its checkpoint)");
             }
             t = fresh;
         }
@@ -571,7 +571,7 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         let seed = match &ck.in_flight {
             Some(fl) => fl.seed,
             None => {
-                eprintln!(
+                errln!(
                     "note: {} predates episode replay: its episodes in flight restart, so this \
                      resume is statistical, not bit for bit",
                     dir.join(CHECKPOINT).display()
@@ -615,7 +615,7 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         write_atomic(&csv, &format!("{}\n", csv_header()))?;
         env.reset().map_err(|e| CliError(e.to_string()))?;
         if settings.stagger && !env.stagger().map_err(|e| CliError(e.to_string()))? {
-            eprintln!(
+            errln!(
                 "note: an episode ended during the zero-action start spread; the envs start in \
                  lock-step"
             );
@@ -712,7 +712,7 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         if st.iteration % 10 == 0 {
             // A plot failure is only a warning: training goes on.
             if let Err(e) = crate::plot::plot_training_csv(&csv, &dir.join("train.png")) {
-                eprintln!("warning: train.png: {e}");
+                errln!("warning: train.png: {e}");
             }
         }
         let done = st.iteration - first;
@@ -731,7 +731,7 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
         });
         write_atomic(&dir.join("progress.json"), &last.to_string())?;
         if !args.quiet {
-            eprintln!(
+            errln!(
                 "it {}/{} | {:.0} samples/s | success {} | reward L {:.3} J {:.3} | {} | ETA {}",
                 st.iteration,
                 settings.iterations,
@@ -757,10 +757,10 @@ pub fn train(args: &TrainArgs) -> Result<Value, CliError> {
     }
     save(&trainer, &env, &dir)?;
     if let Err(e) = crate::plot::plot_training_csv(&csv, &dir.join("train.png")) {
-        eprintln!("warning: train.png: {e}");
+        errln!("warning: train.png: {e}");
     }
     if !args.quiet {
-        eprintln!(
+        errln!(
             "{} at iteration {}: {}",
             if stop.load(Ordering::SeqCst) {
                 "interrupted, saved"

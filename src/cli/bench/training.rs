@@ -202,7 +202,7 @@ where
         _ => None,
     };
     if settings.stagger && !env.stagger().map_err(|e| err(&e))? {
-        eprintln!(
+        errln!(
             "note: an episode ended during the zero-action start spread; the envs start in \
              lock-step"
         );
