@@ -628,4 +628,16 @@ fn a_closed_stderr_does_not_end_a_training_run() {
             .collect()
     };
     assert_eq!(rows(&run), rows(&heard));
+    // `eval`'s table (`outln!`) into a reader that has gone, stderr closed too: status 0.
+    let (out_r, out_w) = std::io::pipe().unwrap();
+    let (err_r, err_w) = std::io::pipe().unwrap();
+    drop((out_r, err_r));
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_cojump"))
+        .args(["eval", "--checkpoint", run.to_str().unwrap()])
+        .args(["--episodes", "2", "--seeds", "1", "--threads", "1"])
+        .stdout(out_w)
+        .stderr(err_w)
+        .status()
+        .unwrap();
+    assert_eq!(status.code(), Some(0));
 }
