@@ -4,7 +4,9 @@
 //! and peak jumper height, the gravity curriculum and its stage count, the policy std and KL of
 //! both agents, and how the episodes failed (the outcome shares and the landing offset along
 //! the jump, episode-weighted over a trailing window; a log without those columns leaves the
-//! panel empty). Text is drawn with a bundled DejaVu Sans (`assets/`), so no system font
+//! panel empty). The reward, the success rate and the KL are drawn as trailing means (the
+//! success rate's weighted by the episodes), the reward and success rate over their faint
+//! per-iteration values (see [`smoothing_window`]). Text is drawn with a bundled DejaVu Sans (`assets/`), so no system font
 //! libraries are needed. Empty or non-finite CSV fields are skipped.
 
 use std::path::Path;
@@ -69,6 +71,14 @@ type Column = Option<Vec<f64>>;
 
 /// Iterations in the outcome panel's trailing window (one iteration finishes ~20–60 episodes).
 const OUTCOME_WINDOW: usize = 50;
+
+/// Iterations in the trailing means drawn over the per-iteration reward, success and KL: a
+/// fiftieth of the log, 1 to [`OUTCOME_WINDOW`]. One iteration's success rate is a share of
+/// its ~20–60 episodes (±10 points of binomial noise), so over thousands of iterations the raw
+/// line is a band that hides its own trend; a short log is drawn as it is.
+fn smoothing_window(rows: usize) -> usize {
+    (rows / 50).clamp(1, OUTCOME_WINDOW)
+}
 
 fn register() -> Result<(), CliError> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
@@ -416,12 +426,40 @@ fn render(
 
     let [launcher, orange, green, jumper, purple, brown, pink, grey, olive, cyan] = TAB10;
     type Series = (Vec<(f64, f64)>, &'static str, RGBColor);
-    // (caption, left y label, left series, right y label, right series)
-    type Panel = (String, &'static str, Vec<Series>, &'static str, Vec<Series>);
+    // (caption, left y label, left series, right y label, right series, the left series'
+    // per-iteration values drawn faint beneath them)
+    type Panel = (
+        String,
+        &'static str,
+        Vec<Series>,
+        &'static str,
+        Vec<Series>,
+        Vec<(Vec<(f64, f64)>, RGBColor)>,
+    );
     // Outcome shares of the window's episodes (%), and the landing offset along the jump.
     let (episodes, along, shares) = (&optional[0], &optional[1], &optional[2..]);
     let windowed =
         |y: &[f64], w: &[f64], scale: f64| points(x, &windowed_mean(y, w, OUTCOME_WINDOW), scale);
+    // The per-iteration curves' trailing means: the success rate weighted by the iteration's
+    // episodes (the share of the window's episodes), the rest by iteration.
+    let n = smoothing_window(x.len());
+    let ones = vec![1.0; x.len()];
+    let smooth = |y: &[f64], w: &[f64], scale: f64| points(x, &windowed_mean(y, w, n), scale);
+    let success_w = episodes.as_deref().unwrap_or(&ones);
+    let faint = |y: &[f64], scale: f64, colour: RGBColor| {
+        if n > 1 {
+            vec![(points(x, y, scale), colour)]
+        } else {
+            vec![]
+        }
+    };
+    let note = |what: &str| {
+        if n > 1 {
+            format!(" ({what}: faint each iteration, bold the trailing mean of {n})")
+        } else {
+            String::new()
+        }
+    };
     let mut outcome_series: Vec<Series> = Vec::new();
     let mut offset_series: Vec<Series> = Vec::new();
     if let Some(w) = episodes {
@@ -448,21 +486,27 @@ fn render(
     };
     let panels_spec: [Panel; 5] = [
         (
-            "mean reward per step".to_string(),
+            format!("mean reward per step{}", note("reward")),
             "reward / step",
             vec![
-                (points(x, &cols[1], 1.0), "launcher (agent0)", launcher),
-                (points(x, &cols[2], 1.0), "jumper (agent1)", jumper),
+                (smooth(&cols[1], &ones, 1.0), "launcher (agent0)", launcher),
+                (smooth(&cols[2], &ones, 1.0), "jumper (agent1)", jumper),
             ],
             "",
             vec![],
+            [faint(&cols[1], 1.0, launcher), faint(&cols[2], 1.0, jumper)].concat(),
         ),
         (
-            "success rate and peak jumper height".to_string(),
+            format!("success rate and peak jumper height{}", note("success")),
             "success rate (%)",
-            vec![(points(x, &cols[3], 100.0), "success rate (%)", green)],
+            vec![(
+                smooth(&cols[3], success_w, 100.0),
+                "success rate (%)",
+                green,
+            )],
             "peak jumper height (m)",
             vec![(points(x, &cols[4], 1.0), "peak jumper height (m)", purple)],
+            faint(&cols[3], 100.0, green),
         ),
         (
             "curriculum".to_string(),
@@ -470,9 +514,14 @@ fn render(
             vec![(points(x, &cols[5], 1.0), "gravity (m/s²)", orange)],
             "curriculum stages",
             vec![(points(x, &cols[6], 1.0), "curriculum stages", brown)],
+            vec![],
         ),
         (
-            "policy std and KL".to_string(),
+            if n > 1 {
+                format!("policy std and KL (KL: the trailing mean of {n} iterations)")
+            } else {
+                "policy std and KL".to_string()
+            },
             "policy std",
             vec![
                 (points(x, &cols[7], 1.0), "std launcher", launcher),
@@ -481,16 +530,17 @@ fn render(
             "KL",
             vec![
                 (
-                    points(x, &cols[9], 1.0),
+                    smooth(&cols[9], &ones, 1.0),
                     "KL launcher (thin, right axis)",
                     launcher,
                 ),
                 (
-                    points(x, &cols[10], 1.0),
+                    smooth(&cols[10], &ones, 1.0),
                     "KL jumper (thin, right axis)",
                     jumper,
                 ),
             ],
+            vec![],
         ),
         (
             outcome_caption,
@@ -498,19 +548,27 @@ fn render(
             outcome_series,
             "landing offset (m)",
             offset_series,
+            vec![],
         ),
     ];
 
-    for (i, (area, (caption, ylabel, prim, ylabel2, sec))) in
+    for (i, (area, (caption, ylabel, prim, ylabel2, sec, raw))) in
         panels.iter().zip(panels_spec).enumerate()
     {
         let last = i == panels.len() - 1;
         let pr: Vec<&[(f64, f64)]> = prim.iter().map(|s| s.0.as_slice()).collect();
         let sr: Vec<&[(f64, f64)]> = sec.iter().map(|s| s.0.as_slice()).collect();
+        // The faint values set the range too (drawn, they must fit); the legend avoids only
+        // the bold lines, which a faint band under it would otherwise leave nowhere to go.
+        let pr_all: Vec<&[(f64, f64)]> = pr
+            .iter()
+            .copied()
+            .chain(raw.iter().map(|r| r.0.as_slice()))
+            .collect();
         let yr = if i == 1 {
             0.0..105.0
         } else {
-            y_range(&pr, i == 2 || last)
+            y_range(&pr_all, i == 2 || last)
         };
         let yr2 = y_range(&sr, true);
         let mut chart = ChartBuilder::on(area)
@@ -549,6 +607,11 @@ fn render(
                 .label_style(("sans-serif", 13).into_font())
                 .axis_desc_style(("sans-serif", 14).into_font())
                 .draw()
+                .map_err(&de)?;
+        }
+        for (pts, colour) in raw {
+            chart
+                .draw_series(LineSeries::new(pts, colour.mix(0.25).stroke_width(1)))
                 .map_err(&de)?;
         }
         for (pts, name, colour) in prim {

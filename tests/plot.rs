@@ -162,3 +162,56 @@ fn bad_csv_is_refused_with_the_reason() {
     assert!(!png.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_success_rate_is_drawn_as_the_windows_share_over_its_noise() {
+    // 400 iterations of 20 episodes each, alternately all failed and all succeeded: each
+    // iteration's rate is 0 or 100 %, every window's share of episodes 50 %. The bold green
+    // line is that share — a flat line at 50 % — where the per-iteration rate alone would
+    // draw strokes from 0 to 100 % over the whole panel.
+    let dir = tmp_dir("smoothed");
+    let mut s = format!("{HEADER},rollout_episodes\n");
+    for i in 1..=400u32 {
+        let t = f64::from(i);
+        s.push_str(&format!(
+            "{i},{},{},0,0,{},1.2,,0,7,0.8,{i},{},1,-1,{},0.9,1,-1,{},0.9,20\n",
+            i * 4096,
+            i * 16,
+            i % 2,
+            i * 4096,
+            0.01 + 0.001 * (t % 3.0),
+            0.01 + 0.001 * (t % 5.0),
+        ));
+    }
+    let csv = dir.join("train.csv");
+    std::fs::write(&csv, s).unwrap();
+    let png = dir.join("train.png");
+    plot_training_csv(&csv, &png).unwrap();
+    let (px, w) = pixels(&png);
+    let h = px.len() / (3 * w);
+    // The second panel (of five under the title): tab10 green is drawn nowhere else.
+    let green = [44, 160, 44];
+    let rows: Vec<usize> = (h / 5..h * 43 / 100)
+        .flat_map(|r| {
+            let row = &px[3 * w * r..3 * w * (r + 1)];
+            row.chunks_exact(3)
+                .filter(move |p| *p == green)
+                .map(move |_| r)
+        })
+        .collect();
+    assert!(
+        rows.len() > 1000,
+        "the success line drawn: {} px",
+        rows.len()
+    );
+    let mut sorted = rows.clone();
+    sorted.sort_unstable();
+    let median = sorted[sorted.len() / 2];
+    let near = rows.iter().filter(|&&r| r.abs_diff(median) <= 4).count();
+    assert!(
+        near * 10 >= rows.len() * 9,
+        "{near} of {} green pixels within 4 rows of row {median}",
+        rows.len()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
