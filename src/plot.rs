@@ -4,10 +4,12 @@
 //! and peak jumper height, the gravity curriculum and its stage count, the policy std and KL of
 //! both agents, and how the episodes failed (the outcome shares and the landing offset along
 //! the jump, episode-weighted over a trailing window; a log without those columns leaves the
-//! panel empty). The reward, the success rate and the KL are drawn as trailing means (the
-//! success rate's weighted by the episodes), the reward and success rate over their faint
-//! per-iteration values (see [`smoothing_window`]). Text is drawn with a bundled DejaVu Sans (`assets/`), so no system font
-//! libraries are needed. Empty or non-finite CSV fields are skipped.
+//! panel empty). From 100 iterations on, the reward, the success rate and the KL are drawn
+//! as trailing means over a fiftieth of the log (at most 50 iterations; the success rate's
+//! weighted by `rollout_episodes`, unweighted in a log without it), the reward and the
+//! success rate over their faint per-iteration values. Text is drawn with a bundled DejaVu
+//! Sans (`assets/`), so no system font libraries are needed. Empty or non-finite CSV fields
+//! are skipped.
 
 use std::path::Path;
 use std::sync::OnceLock;

@@ -163,54 +163,79 @@ fn bad_csv_is_refused_with_the_reason() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn the_success_rate_is_drawn_as_the_windows_share_over_its_noise() {
-    // 400 iterations of 20 episodes each, alternately all failed and all succeeded: each
-    // iteration's rate is 0 or 100 %, every window's share of episodes 50 %. The bold green
-    // line is that share — a flat line at 50 % — where the per-iteration rate alone would
-    // draw strokes from 0 to 100 % over the whole panel.
-    let dir = tmp_dir("smoothed");
+/// A log of 400 iterations whose iteration `i` has the success rate `rate(i)` over
+/// `episodes(i)` episodes.
+fn success_log(rate: impl Fn(u32) -> f64, episodes: impl Fn(u32) -> u32) -> String {
     let mut s = format!("{HEADER},rollout_episodes\n");
     for i in 1..=400u32 {
         let t = f64::from(i);
         s.push_str(&format!(
-            "{i},{},{},0,0,{},1.2,,0,7,0.8,{i},{},1,-1,{},0.9,1,-1,{},0.9,20\n",
+            "{i},{},{},0,0,{},1.2,,0,7,0.8,{i},{},1,-1,{},0.9,1,-1,{},0.9,{}\n",
             i * 4096,
             i * 16,
-            i % 2,
+            rate(i),
             i * 4096,
             0.01 + 0.001 * (t % 3.0),
             0.01 + 0.001 * (t % 5.0),
+            episodes(i),
         ));
     }
-    let csv = dir.join("train.csv");
-    std::fs::write(&csv, s).unwrap();
-    let png = dir.join("train.png");
-    plot_training_csv(&csv, &png).unwrap();
-    let (px, w) = pixels(&png);
+    s
+}
+
+/// The image rows of the tab10 green pixels in the second of the five panels (the success
+/// rate's; green is drawn nowhere else there), one entry per pixel.
+fn green_rows(png: &std::path::Path) -> Vec<usize> {
+    let (px, w) = pixels(png);
     let h = px.len() / (3 * w);
-    // The second panel (of five under the title): tab10 green is drawn nowhere else.
     let green = [44, 160, 44];
-    let rows: Vec<usize> = (h / 5..h * 43 / 100)
+    (h / 5..h * 43 / 100)
         .flat_map(|r| {
             let row = &px[3 * w * r..3 * w * (r + 1)];
             row.chunks_exact(3)
                 .filter(move |p| *p == green)
                 .map(move |_| r)
         })
-        .collect();
+        .collect()
+}
+
+fn median(rows: &[usize]) -> usize {
+    let mut sorted = rows.to_vec();
+    sorted.sort_unstable();
+    sorted[sorted.len() / 2]
+}
+
+#[test]
+fn the_success_rate_is_drawn_as_the_windows_share_over_its_noise() {
+    // Iterations alternately all failed (10 episodes) and all succeeded (30): each iteration's
+    // rate is 0 or 100 %, every window's share of the episodes 75 % (the mean of the rates,
+    // 50 %). The bold green line is that share — a flat line where a log at a steady 75 %
+    // draws its own — where the per-iteration rate alone would draw strokes from 0 to 100 %
+    // over the whole panel.
+    let dir = tmp_dir("smoothed");
+    let (noisy, steady) = (dir.join("noisy.csv"), dir.join("steady.csv"));
+    let alternate = |i: u32| i % 2;
+    std::fs::write(
+        &noisy,
+        success_log(|i| f64::from(alternate(i)), |i| 10 + 20 * alternate(i)),
+    )
+    .unwrap();
+    std::fs::write(&steady, success_log(|_| 0.75, |_| 20)).unwrap();
+    let (a, b) = (dir.join("noisy.png"), dir.join("steady.png"));
+    plot_training_csv(&noisy, &a).unwrap();
+    plot_training_csv(&steady, &b).unwrap();
+    let (rows, reference) = (green_rows(&a), green_rows(&b));
     assert!(
         rows.len() > 1000,
         "the success line drawn: {} px",
         rows.len()
     );
-    let mut sorted = rows.clone();
-    sorted.sort_unstable();
-    let median = sorted[sorted.len() / 2];
-    let near = rows.iter().filter(|&&r| r.abs_diff(median) <= 4).count();
+    let (m, at) = (median(&rows), median(&reference));
+    assert!(m.abs_diff(at) <= 2, "drawn at row {m}, 75 % at row {at}");
+    let near = rows.iter().filter(|&&r| r.abs_diff(at) <= 4).count();
     assert!(
         near * 10 >= rows.len() * 9,
-        "{near} of {} green pixels within 4 rows of row {median}",
+        "{near} of {} green pixels within 4 rows of row {at}",
         rows.len()
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -628,16 +628,22 @@ fn a_closed_stderr_does_not_end_a_training_run() {
             .collect()
     };
     assert_eq!(rows(&run), rows(&heard));
-    // `eval`'s table (`outln!`) into a reader that has gone, stderr closed too: status 0.
+    // `eval`'s table (`outln!`, the result on stdout) into a reader that has gone: status 0
+    // and nothing on stderr (`println!` panicked there).
     let (out_r, out_w) = std::io::pipe().unwrap();
-    let (err_r, err_w) = std::io::pipe().unwrap();
-    drop((out_r, err_r));
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_cojump"))
+    drop(out_r);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_cojump"))
         .args(["eval", "--checkpoint", run.to_str().unwrap()])
         .args(["--episodes", "2", "--seeds", "1", "--threads", "1"])
         .stdout(out_w)
-        .stderr(err_w)
-        .status()
+        .stderr(std::process::Stdio::piped())
+        .output()
         .unwrap();
-    assert_eq!(status.code(), Some(0));
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&d);
 }
