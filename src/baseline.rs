@@ -336,7 +336,7 @@ impl Consts {
 pub type BaselineError = SingleRobotError;
 
 /// `N` solo envs of one robot trained with one baseline's rewards (see the [module
-/// docs](self)); a single-agent [`MultiAgentVecEnv`](cojump_trainers::MultiAgentVecEnv).
+/// docs](self)); a single-agent [`MultiAgentVecEnv`].
 pub type BaselineJump = SoloVecEnv<BaselineEnv>;
 
 /// A baseline's robot-level constants, settings, curriculum stage and finished episodes,

@@ -15,17 +15,15 @@
 pub use cojump_core as core;
 pub use cojump_trainers as trainers;
 
-/// The paper's single-agent baselines, trained solo and run together in Co-jump.
+// Each module's docs are its own `//!` (an outer `///` here would make rustdoc resolve the
+// module's links from this file).
 #[cfg(feature = "native")]
 pub mod baseline;
 pub mod cli;
 pub mod config;
-/// ONNX export of the actors (`cojump export --onnx`).
 pub mod onnx;
-/// Training-curve PNGs from `train.csv` ([`plot::plot_training_csv`]).
 #[cfg(feature = "native")]
 pub mod plot;
-/// Episode replays: the recorder, the replay page, its frames and video, its plots.
 #[cfg(feature = "native")]
 pub mod replay;
 pub mod robots;

@@ -2,10 +2,10 @@
 //! `python/cojump/` wrap it into a PettingZoo `ParallelEnv` and a gymnasium-style vector env;
 //! this crate only moves arrays and errors across.
 //!
-//! * [`VecEnv`] holds a [`CojumpTraining`] (the facade's vectorised env with the curricula and
-//!   their counters); `step` releases the GIL while the envs run on the env's own thread pool.
-//!   Actions are read in place from the caller's C-contiguous float32 array; results are
-//!   written once into new numpy arrays that take ownership of the Rust buffers (no second
+//! * `VecEnv` (the Python class) holds a [`CojumpTraining`] (the facade's vectorised env with the
+//!   curricula and their counters); `step` releases the GIL while the envs run on the env's own
+//!   thread pool. Actions are read in place from the caller's C-contiguous float32 array; results
+//!   are written once into new numpy arrays that take ownership of the Rust buffers (no second
 //!   copy).
 //! * Every error is a `cojump.CojumpError` subclass whose message is the one the CLI prints
 //!   after `error: `.

@@ -50,7 +50,7 @@ pub struct BaselineArgs {
     /// Iterations (24 steps per env each).
     #[arg(long, default_value_t = 500)]
     pub iterations: u64,
-    /// Run directory (default runs/baseline-<method>-<robot>-seed<S>).
+    /// Run directory (default runs/baseline-METHOD-ROBOT-seedS).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Seed.

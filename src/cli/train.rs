@@ -226,7 +226,7 @@ pub struct TrainArgs {
     /// Threads for the envs and the matmuls.
     #[arg(long, default_value_t = 2)]
     pub threads: usize,
-    /// Run directory (default runs/<config>-seed<S>).
+    /// Run directory (default runs/CONFIG-seedS).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Total iterations (overrides train.iterations).
