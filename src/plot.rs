@@ -21,6 +21,8 @@ use crate::cli::CliError;
 
 pub mod compare;
 
+use compare::trailing_mean;
+
 /// Width and height of the PNG, pixels.
 pub const PLOT_SIZE: (u32, u32) = (1200, 1100);
 
@@ -167,36 +169,6 @@ fn parse_columns(text: &str, columns: &[&str], csv: &Path) -> Result<Vec<Column>
         }
     }
     Ok(cols)
-}
-
-/// Weighted trailing means: entry `i` is Σ w·y / Σ w over the rows `i + 1 − window ..= i`
-/// whose `w` is finite and positive and `y` finite, NaN where no row qualifies. With `w` the
-/// iteration's finished episodes and `y` a share of them, it is the share of the window's
-/// episodes.
-fn windowed_mean(y: &[f64], w: &[f64], window: usize) -> Vec<f64> {
-    let term = |k: usize| match (y[k], w[k]) {
-        (y, w) if y.is_finite() && w.is_finite() && w > 0.0 => (w * y, w),
-        _ => (0.0, 0.0),
-    };
-    let (mut num, mut den) = (0.0, 0.0);
-    (0..y.len().min(w.len()))
-        .map(|i| {
-            let (a, b) = term(i);
-            num += a;
-            den += b;
-            if i >= window {
-                let (a, b) = term(i - window);
-                num -= a;
-                den -= b;
-            }
-            // Round-off of the running sums must not leave a window without rows non-empty.
-            if den > 1e-9 {
-                num / den
-            } else {
-                f64::NAN
-            }
-        })
-        .collect()
 }
 
 /// `(x, y)` points where both are finite, `y` scaled by `scale`.
@@ -441,12 +413,12 @@ fn render(
     // Outcome shares of the window's episodes (%), and the landing offset along the jump.
     let (episodes, along, shares) = (&optional[0], &optional[1], &optional[2..]);
     let windowed =
-        |y: &[f64], w: &[f64], scale: f64| points(x, &windowed_mean(y, w, OUTCOME_WINDOW), scale);
+        |y: &[f64], w: &[f64], scale: f64| points(x, &trailing_mean(y, w, OUTCOME_WINDOW), scale);
     // The per-iteration curves' trailing means: the success rate weighted by the iteration's
     // episodes (the share of the window's episodes), the rest by iteration.
     let n = smoothing_window(x.len());
     let ones = vec![1.0; x.len()];
-    let smooth = |y: &[f64], w: &[f64], scale: f64| points(x, &windowed_mean(y, w, n), scale);
+    let smooth = |y: &[f64], w: &[f64], scale: f64| points(x, &trailing_mean(y, w, n), scale);
     let success_w = episodes.as_deref().unwrap_or(&ones);
     let faint = |y: &[f64], scale: f64, colour: RGBColor| {
         if n > 1 {
@@ -645,7 +617,7 @@ fn render(
 
 #[cfg(test)]
 mod tests {
-    use super::{quiet_position, windowed_mean, Layer};
+    use super::{quiet_position, trailing_mean, Layer};
     use plotters::prelude::SeriesLabelPosition as P;
 
     fn line(from: f64, to: f64) -> Vec<(f64, f64)> {
@@ -693,12 +665,12 @@ mod tests {
     }
 
     #[test]
-    fn windowed_mean_is_the_share_of_the_window_s_episodes() {
+    fn trailing_mean_is_the_share_of_the_window_s_episodes() {
         // Shares 0.5 of 10 episodes, 0 of 30, 1.0 of 10: the window of two rows ending at row 1
         // holds 5 of 40 episodes; the one ending at row 2, 10 of 40.
         let y = [0.5, 0.0, 1.0, f64::NAN, 0.2];
         let w = [10.0, 30.0, 10.0, 0.0, 5.0];
-        let m = windowed_mean(&y, &w, 2);
+        let m = trailing_mean(&y, &w, 2);
         assert_eq!(m[0], 0.5);
         assert!((m[1] - 5.0 / 40.0).abs() < 1e-12);
         assert!((m[2] - 10.0 / 40.0).abs() < 1e-12);
@@ -706,11 +678,11 @@ mod tests {
         assert!((m[3] - 1.0).abs() < 1e-12);
         assert!((m[4] - 0.2).abs() < 1e-12);
         // No row with episodes in the window: no value.
-        let m = windowed_mean(&[0.3, f64::NAN, f64::NAN], &[4.0, 0.0, f64::NAN], 1);
+        let m = trailing_mean(&[0.3, f64::NAN, f64::NAN], &[4.0, 0.0, f64::NAN], 1);
         assert_eq!(m[0], 0.3);
         assert!(m[1].is_nan() && m[2].is_nan());
         // A window longer than the log is the running share.
-        let m = windowed_mean(&[1.0, 0.0, 0.0], &[1.0, 1.0, 2.0], 100);
+        let m = trailing_mean(&[1.0, 0.0, 0.0], &[1.0, 1.0, 2.0], 100);
         assert!((m[2] - 0.25).abs() < 1e-12);
     }
 }
