@@ -40,7 +40,7 @@ use cojump_core::task::env::EnvSettings;
 use cojump_core::task::observation::{ACTION_DIM, OBS_DIM, STATE_DIM};
 use cojump_core::task::reward::N_TERMS;
 use cojump_native::NativeBackend;
-use cojump_trainers::MultiAgentVecEnv;
+use cojump_trainers::{EnvMirror, MultiAgentVecEnv};
 use serde::{Deserialize, Serialize};
 
 use crate::config::TaskConfig;
@@ -746,6 +746,17 @@ impl<B: PhysicsBackend + Send> MultiAgentVecEnv for CojumpTraining<B> {
 
     fn truncated(&self) -> &[bool] {
         &self.venv.output().truncated
+    }
+
+    fn mirror(&self) -> Result<EnvMirror, String> {
+        let m = self.venv.env(0).mirror().map_err(|e| e.to_string())?;
+        let [ol, oj] = m.observations;
+        let [al, aj] = m.actions;
+        Ok(EnvMirror {
+            observations: vec![ol, oj],
+            actions: vec![al, aj],
+            state: m.state,
+        })
     }
 
     fn final_obs(&self, agent: usize, env: usize) -> Option<&[f32]> {

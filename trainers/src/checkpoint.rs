@@ -655,6 +655,8 @@ pub fn read_policies_bytes(
     }
     let mut config = meta.config;
     config.threads = 1;
+    // The actors do not depend on how they were updated, and a shape has no mirror.
+    config.symmetry = crate::ppo::Symmetry::None;
     let mut dims = meta.dims;
     dims.num_envs = 1;
     let env = ShapeOnly(dims);

@@ -14,6 +14,20 @@
 //!   The trainer reads them only for truncated envs, to bootstrap the time-out (see
 //!   [`crate::ppo`]).
 
+pub use cojump_core::task::mirror::SignedPermutation;
+
+/// An env's left–right mirror symmetry: the signed permutations that send each agent's
+/// observation and action, and the centralized state, to those of the mirror-image world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvMirror {
+    /// Per agent, its observation's mirror (`obs_dim(agent)` wide).
+    pub observations: Vec<SignedPermutation>,
+    /// Per agent, its action's mirror (`action_dim(agent)` wide).
+    pub actions: Vec<SignedPermutation>,
+    /// The centralized state's mirror (`state_dim()` wide).
+    pub state: SignedPermutation,
+}
+
 /// A vector of `num_envs` independent episodes with `num_agents` agents each.
 pub trait MultiAgentVecEnv {
     /// The env's error type.
@@ -69,5 +83,14 @@ pub trait MultiAgentVecEnv {
     /// loss. `None` (the default): every action counts.
     fn actions_ignored(&self) -> Option<&[bool]> {
         None
+    }
+
+    /// The env's left–right mirror symmetry, for [`Symmetry::Augment`](crate::Symmetry).
+    ///
+    /// # Errors
+    /// Why the env has none (the default: it defines none); a trainer asked to augment then
+    /// refuses it with this reason.
+    fn mirror(&self) -> Result<EnvMirror, String> {
+        Err("this env defines no mirror symmetry".into())
     }
 }

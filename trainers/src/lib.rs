@@ -37,9 +37,9 @@ pub mod ppo;
 pub mod scaler;
 pub mod trainer;
 
-pub use env::MultiAgentVecEnv;
+pub use env::{EnvMirror, MultiAgentVecEnv};
 pub use error::{CheckpointError, Result, TrainError};
 pub use mlp::{Adam, AdamConfig, Mlp, MlpWorkspace, PAPER_HIDDEN};
-pub use ppo::{Mode, PpoConfig, ValueClip};
+pub use ppo::{Mode, PpoConfig, Symmetry, ValueClip};
 pub use scaler::RunningScaler;
 pub use trainer::{Agent, AgentStats, EnvDims, IterStats, Trainer, MAX_AGENTS};

@@ -38,6 +38,16 @@
 //! KL-adaptive counterpart of CleanRL's linear `anneal_lr` (annealing the rate itself would
 //! be undone by the rule, which raises it whenever the KL falls under the target).
 //!
+//! # Mirror augmentation
+//! With [`Symmetry::Augment`] every minibatch also holds the mirror image of each of its
+//! samples (rsl_rl's symmetry augmentation, Mittal et al. 2024): observation, state and action
+//! mirrored by the env's signed permutations, with the sample's advantage, return, old value
+//! and old log-probability. The raw inputs are mirrored before the rollout's frozen
+//! normalisers. The policy and value losses average over both halves; the KL that drives the
+//! adaptive learning rate is the originals' alone (the mirrored samples' ratio also measures
+//! how far the policy is from symmetric, which is not a step size). Twice the samples per
+//! gradient step: about 1.5–2× the update's time, none of the rollout's.
+//!
 //! # Normalisers
 //! Observations and the centralized state are normalised with the statistics frozen at the
 //! start of a rollout; the rollout's raw data is merged into them after it (so the stored
@@ -70,6 +80,19 @@ pub enum ValueClip {
     Max,
     /// Plain `MSE(R, v)`.
     None,
+}
+
+/// Whether the update also learns from the mirror images of the rollout's samples (see the
+/// [module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Symmetry {
+    /// The rollout's samples only (the paper's, skrl's).
+    #[default]
+    None,
+    /// Every minibatch twice: as collected and mirrored by the env's
+    /// [`MultiAgentVecEnv::mirror`](crate::MultiAgentVecEnv::mirror) (rsl_rl's symmetry
+    /// augmentation).
+    Augment,
 }
 
 /// Every hyper-parameter of a trainer. `Default` is the paper's table.
@@ -142,6 +165,9 @@ pub struct PpoConfig {
     /// so they add only variance to the policy gradient. Off: skrl's behaviour.
     #[serde(default)]
     pub mask_ignored_actions: bool,
+    /// Mirror augmentation of the update ([`Symmetry::None`]: off, the paper's).
+    #[serde(default)]
+    pub symmetry: Symmetry,
     /// Adam constants.
     pub adam: AdamConfig,
     /// Seed of network initialisation, action noise and minibatch shuffles.
@@ -186,6 +212,7 @@ impl Default for PpoConfig {
             scaler_clip: 5.0,
             value_scaler_clip: default_value_scaler_clip(),
             mask_ignored_actions: false,
+            symmetry: Symmetry::None,
             adam: AdamConfig::default(),
             seed: 0,
             threads: 1,

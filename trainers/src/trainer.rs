@@ -19,10 +19,12 @@ use rand_pcg::Pcg64Mcg;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::env::MultiAgentVecEnv;
+use crate::env::{EnvMirror, MultiAgentVecEnv};
 use crate::error::{check_finite, check_finite_with, shape, Result, TrainError};
 use crate::mlp::{par_for_threads, Adam, Mlp, MlpWorkspace};
-use crate::ppo::{gae, gaussian_log_prob, kl_adaptive_lr, Mode, PpoConfig, ValueClip, HALF_LN_2PI};
+use crate::ppo::{
+    gae, gaussian_log_prob, kl_adaptive_lr, Mode, PpoConfig, Symmetry, ValueClip, HALF_LN_2PI,
+};
 use crate::scaler::RunningScaler;
 
 /// Most agents an env may have (the action references live in a stack array).
@@ -113,6 +115,10 @@ struct Buffers {
     dval: Vec<f32>,
     tmp_in: Vec<f32>,
     tmp_idx: Vec<usize>,
+    /// The rollout's observations and actions mirrored (observations normalised); empty
+    /// unless the update augments.
+    obs_m: Vec<f32>,
+    act_m: Vec<f32>,
 }
 
 /// One agent's numbers for one iteration.
@@ -238,6 +244,10 @@ pub struct Trainer {
     live: Vec<bool>,
     perm: Vec<u32>,
     par: Par,
+    /// The env's mirror, kept when the update augments ([`Symmetry::Augment`]).
+    mirror: Option<EnvMirror>,
+    /// The rollout's centralized states mirrored and normalised (MAPPO with augmentation).
+    state_m: Vec<f32>,
 }
 
 fn seed_rng(seed: u64) -> Pcg64Mcg {
@@ -304,7 +314,14 @@ impl Trainer {
         if total > u32::MAX as usize {
             return bad("rollout", "rollout × envs exceeds 2³²".into());
         }
+        let mirror = match config.symmetry {
+            Symmetry::None => None,
+            Symmetry::Augment => Some(checked_mirror(env, &dims)?),
+        };
+        let aug = mirror.is_some();
         let mb_cap = total.div_ceil(config.minibatches);
+        // Rows of one minibatch's forward passes: its samples, then their mirror images.
+        let mb_rows = if aug { 2 * mb_cap } else { mb_cap };
         let mut rng = seed_rng(config.seed);
         let mut agents = Vec::with_capacity(na);
         for a in 0..na {
@@ -341,14 +358,16 @@ impl Trainer {
                 val32: vec![0.0; total],
                 actor_ws: actor.workspace(n),
                 critic_ws: critic.workspace(n),
-                actor_mb_ws: actor.workspace(mb_cap),
-                critic_mb_ws: critic.workspace(mb_cap),
-                mb_obs: vec![0.0; mb_cap * od],
-                mb_cin: vec![0.0; mb_cap * cd],
-                dmean: vec![0.0; mb_cap * ad],
-                dval: vec![0.0; mb_cap],
-                tmp_in: vec![0.0; n * cd],
+                actor_mb_ws: actor.workspace(mb_rows),
+                critic_mb_ws: critic.workspace(mb_rows),
+                mb_obs: vec![0.0; mb_rows * od],
+                mb_cin: vec![0.0; mb_rows * cd],
+                dmean: vec![0.0; mb_rows * ad],
+                dval: vec![0.0; mb_rows],
+                tmp_in: vec![0.0; n * cd.max(od)],
                 tmp_idx: vec![0; n],
+                obs_m: vec![0.0; if aug { total * od } else { 0 }],
+                act_m: vec![0.0; if aug { total * ad } else { 0 }],
             };
             agents.push(Agent {
                 adam_actor: Adam::new(actor.params().len(), config.adam),
@@ -380,6 +399,15 @@ impl Trainer {
             state: vec![0.0; total * sd],
             live: vec![true; total],
             perm: (0..total as u32).collect(),
+            state_m: vec![
+                0.0;
+                if aug && config.mode == Mode::Mappo {
+                    total * sd
+                } else {
+                    0
+                }
+            ],
+            mirror,
             ep_len: vec![0; n],
             rng,
             iteration: 0,
@@ -796,6 +824,12 @@ impl Trainer {
     }
 
     fn update(&mut self) -> Result<Vec<AgentStats>> {
+        // Taken out for the call and put back: no allocation.
+        if let Some(mirror) = self.mirror.take() {
+            self.mirror_rollout(&mirror);
+            self.mirror = Some(mirror);
+        }
+
         let progress = self.progress();
         let cfg = &self.config;
         let n = self.dims.num_envs;
@@ -856,7 +890,7 @@ impl Trainer {
         } else {
             par
         };
-        let state = mappo.then_some((&self.state[..], sd));
+        let state = mappo.then_some((&self.state[..], &self.state_m[..], sd));
         // Start from the identity so the shuffles depend on the RNG alone (resume-exact).
         for (k, p) in self.perm.iter_mut().enumerate() {
             *p = k as u32;
@@ -935,6 +969,81 @@ impl Trainer {
     }
 }
 
+impl Trainer {
+    /// Mirrors the rollout's raw observations and states (normalised after, with the
+    /// rollout's frozen statistics) and its actions into the augmentation buffers.
+    fn mirror_rollout(&mut self, mirror: &EnvMirror) {
+        for (a, ag) in self.agents.iter_mut().enumerate() {
+            let b = &mut ag.buf;
+            let (om, am) = (&mirror.observations[a], &mirror.actions[a]);
+            let (od, ad) = (om.len(), am.len());
+            let row = &mut b.tmp_in[..od];
+            for (raw, out) in b.obs_raw.chunks_exact(od).zip(b.obs_m.chunks_exact_mut(od)) {
+                om.apply_rows(raw, row);
+                ag.obs_scaler.normalize(row, out);
+            }
+            am.apply_rows(&b.act, &mut b.act_m[..b.act.len()]);
+            debug_assert_eq!(b.act.len() % ad, 0);
+        }
+        if !self.state_m.is_empty() {
+            let sm = &mirror.state;
+            let sd = sm.len();
+            // The first agent's row buffer is as wide as the state under MAPPO.
+            let row = &mut self.agents[0].buf.tmp_in[..sd];
+            for (raw, out) in self
+                .state_raw
+                .chunks_exact(sd)
+                .zip(self.state_m.chunks_exact_mut(sd))
+            {
+                sm.apply_rows(raw, row);
+                self.state_scaler.normalize(row, out);
+            }
+        }
+    }
+}
+
+/// The env's mirror, checked against its sizes.
+fn checked_mirror<E: MultiAgentVecEnv>(env: &E, dims: &EnvDims) -> Result<EnvMirror> {
+    let bad = |reason: String| {
+        Err(TrainError::Config {
+            field: "symmetry",
+            reason,
+        })
+    };
+    let m = match env.mirror() {
+        Ok(m) => m,
+        Err(why) => return bad(format!("cannot augment: {why}")),
+    };
+    let na = dims.num_agents();
+    if m.observations.len() != na || m.actions.len() != na {
+        return bad(format!(
+            "the env's mirror has {} observation and {} action maps for {na} agents",
+            m.observations.len(),
+            m.actions.len()
+        ));
+    }
+    for a in 0..na {
+        if m.observations[a].len() != dims.obs_dims[a] || m.actions[a].len() != dims.action_dims[a]
+        {
+            return bad(format!(
+                "agent {a}'s mirror maps {} / {} entries for observation / action widths {} / {}",
+                m.observations[a].len(),
+                m.actions[a].len(),
+                dims.obs_dims[a],
+                dims.action_dims[a]
+            ));
+        }
+    }
+    if m.state.len() != dims.state_dim {
+        return bad(format!(
+            "the env's state mirror maps {} entries for a state of {}",
+            m.state.len(),
+            dims.state_dim
+        ));
+    }
+    Ok(m)
+}
+
 /// Writes the log-std clamped to the config's range into `out`.
 fn clamp_log_std_into(ls: &[f32], cfg: &PpoConfig, out: &mut [f32]) {
     for (o, &l) in out.iter_mut().zip(ls) {
@@ -949,32 +1058,46 @@ fn minibatch_grads(
     cfg: &PpoConfig,
     idx: &[u32],
     live: &[bool],
-    state: Option<(&[f32], usize)>,
+    state: Option<(&[f32], &[f32], usize)>,
     par: Par,
 ) -> Result<[f64; 4]> {
     let m = idx.len();
-    // The policy terms average over the samples whose actions count.
+    let aug = cfg.symmetry == Symmetry::Augment;
+    // Rows `0..m` are the samples, `m..2m` (augmenting) their mirror images.
+    let rows = if aug { 2 * m } else { m };
+    let copies = if aug { 2.0 } else { 1.0 };
+    // The policy terms average over the samples whose actions count; the KL over the
+    // originals alone.
     let m_live = idx.iter().filter(|&&k| live[k as usize]).count();
     let inv_live = if m_live > 0 { 1.0 / m_live as f64 } else { 0.0 };
+    let inv_live_rows = inv_live / copies;
     let od = ag.actor.input_dim();
     let ad = ag.actor.output_dim();
     let b = &mut ag.buf;
     for (j, &k) in idx.iter().enumerate() {
         let k = k as usize;
         b.mb_obs[j * od..(j + 1) * od].copy_from_slice(&b.obs[k * od..(k + 1) * od]);
+        if aug {
+            b.mb_obs[(m + j) * od..(m + j + 1) * od]
+                .copy_from_slice(&b.obs_m[k * od..(k + 1) * od]);
+        }
     }
-    if let Some((s, sd)) = state {
+    if let Some((s, s_m, sd)) = state {
         for (j, &k) in idx.iter().enumerate() {
             let k = k as usize;
             b.mb_cin[j * sd..(j + 1) * sd].copy_from_slice(&s[k * sd..(k + 1) * sd]);
+            if aug {
+                b.mb_cin[(m + j) * sd..(m + j + 1) * sd]
+                    .copy_from_slice(&s_m[k * sd..(k + 1) * sd]);
+            }
         }
     }
     clamp_log_std_into(&ag.log_std, cfg, &mut b.ls_eff);
     let ls = &b.ls_eff;
     let mean = ag
         .actor
-        .forward(&mut b.actor_mb_ws, &b.mb_obs[..m * od], par)?;
-    let inv_m = 1.0 / m as f64;
+        .forward(&mut b.actor_mb_ws, &b.mb_obs[..rows * od], par)?;
+    let inv_m = 1.0 / rows as f64;
     let (lo, hi) = (
         1.0 - f64::from(cfg.ratio_clip),
         1.0 + f64::from(cfg.ratio_clip),
@@ -982,24 +1105,31 @@ fn minibatch_grads(
     let mut policy_loss = 0.0;
     let mut kl = 0.0;
     b.dls.fill(0.0);
-    for (j, &k) in idx.iter().enumerate() {
-        let k = k as usize;
+    for j in 0..rows {
+        let original = j < m;
+        let k = idx[if original { j } else { j - m }] as usize;
         if !live[k] {
             b.dmean[j * ad..(j + 1) * ad].fill(0.0);
             continue;
         }
-        let a = &b.act[k * ad..(k + 1) * ad];
+        let a = if original {
+            &b.act[k * ad..(k + 1) * ad]
+        } else {
+            &b.act_m[k * ad..(k + 1) * ad]
+        };
         let mu = &mean[j * ad..(j + 1) * ad];
         let logp = gaussian_log_prob(a, mu, ls);
         let r = logp - b.logp[k];
         let ratio = r.exp();
-        kl += (ratio - 1.0) - r;
+        if original {
+            kl += (ratio - 1.0) - r;
+        }
         let adv = f64::from(b.adv32[k]);
         let s1 = adv * ratio;
         let s2 = adv * ratio.clamp(lo, hi);
-        policy_loss -= s1.min(s2) * inv_live;
+        policy_loss -= s1.min(s2) * inv_live_rows;
         let g = if s1 <= s2 {
-            -adv * ratio * inv_live
+            -adv * ratio * inv_live_rows
         } else {
             0.0
         };
@@ -1035,18 +1165,18 @@ fn minibatch_grads(
         });
     }
     ag.actor
-        .backward(&mut b.actor_mb_ws, &b.dmean[..m * ad], par)?;
+        .backward(&mut b.actor_mb_ws, &b.dmean[..rows * ad], par)?;
 
     let cin: &[f32] = match state {
-        Some((_, sd)) => &b.mb_cin[..m * sd],
-        None => &b.mb_obs[..m * od],
+        Some((_, _, sd)) => &b.mb_cin[..rows * sd],
+        None => &b.mb_obs[..rows * od],
     };
     let pred = ag.critic.forward(&mut b.critic_mb_ws, cin, par)?;
     let scale = f64::from(cfg.value_loss_scale);
     let vc = f64::from(cfg.value_clip);
     let mut value_loss = 0.0;
-    for (j, &k) in idx.iter().enumerate() {
-        let k = k as usize;
+    for j in 0..rows {
+        let k = idx[if j < m { j } else { j - m }] as usize;
         let p = f64::from(pred[j]);
         let vo = f64::from(b.val32[k]);
         let ret = f64::from(b.ret32[k]);
@@ -1077,7 +1207,8 @@ fn minibatch_grads(
             index: 0,
         });
     }
-    ag.critic.backward(&mut b.critic_mb_ws, &b.dval[..m], par)?;
+    ag.critic
+        .backward(&mut b.critic_mb_ws, &b.dval[..rows], par)?;
     Ok([policy_loss, value_loss, entropy, kl * inv_live])
 }
 
@@ -1160,7 +1291,7 @@ mod tests {
                 let idx: Vec<u32> = (0..32).map(|k| (k * 2) as u32).collect();
                 let sd = t.dims.state_dim;
                 let state = if mode == Mode::Mappo {
-                    Some((&t.state[..], sd))
+                    Some((&t.state[..], &t.state_m[..], sd))
                 } else {
                     None
                 };
@@ -1180,7 +1311,7 @@ mod tests {
                         .unwrap()
                         .to_vec();
                     let cin: Vec<f32> = match state {
-                        Some((s, _)) => s.to_vec(),
+                        Some((s, _, _)) => s.to_vec(),
                         None => ag.buf.obs.clone(),
                     };
                     let mut cws = ag.critic.workspace(total);

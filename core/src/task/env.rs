@@ -82,6 +82,7 @@ use crate::scenes::{
     board_top, default_stance, hold_gains, prone_stance, standing_configuration, JUMPER, LAUNCHER,
 };
 use crate::spatial::{quaternion_xyzw_to_matrix, rpy_to_matrix, Force, Se3, Vec3};
+use crate::task::mirror::{joint_mirror, TaskMirror};
 use crate::task::observation::{
     central_state, heading, projected_gravity, robot_observation, roll_pitch_yaw, wrap_angle,
     Ballistic, Command, TargetObject, ACTION_DIM, OBS_DIM, STATE_DIM,
@@ -699,6 +700,18 @@ impl<B: PhysicsBackend> CojumpEnv<B> {
             term_sums: [RewardTerms::default(); 2],
             state: [0.0; STATE_DIM],
         })
+    }
+
+    /// The task's left–right mirror maps for these two robots (see [`crate::task::mirror`]).
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidModel`] when a robot or its stance is not left–right symmetric.
+    pub fn mirror(&self) -> Result<TaskMirror, CoreError> {
+        let joints = |a: &Agent| joint_mirror(&a.model, &a.map, &a.stance);
+        TaskMirror::from_joints(
+            joints(&self.agents[LAUNCHER])?,
+            joints(&self.agents[JUMPER])?,
+        )
     }
 
     /// The settings.

@@ -11,11 +11,13 @@
 //! - [`curriculum`]: the paper's curricula behind the `Curriculum` trait;
 //! - [`randomization`]: the domain-randomisation table, sampled per episode;
 //! - [`scripted`]: the scripted open-loop crouch-and-extend jump, for runs without a policy;
-//! - [`metrics`]: the paper's evaluation metrics, accumulated per episode.
+//! - [`metrics`]: the paper's evaluation metrics, accumulated per episode;
+//! - [`mirror`]: the task's left–right mirror maps, for mirror-augmented training.
 
 pub mod curriculum;
 pub mod env;
 pub mod metrics;
+pub mod mirror;
 pub mod observation;
 pub mod phase;
 pub mod randomization;

@@ -2,7 +2,7 @@
 //! rendezvous of two point masses that only see themselves (two agents).
 #![allow(dead_code)]
 
-use cojump_trainers::MultiAgentVecEnv;
+use cojump_trainers::{EnvMirror, MultiAgentVecEnv};
 use rand_core::RngCore;
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
@@ -47,6 +47,12 @@ pub struct PointEnv {
     /// `actions_ignored`; `None`: every action moves its point.
     #[serde(default)]
     pub ignored: Option<Vec<bool>>,
+    /// Starts drawn with `y ≥ 0` (`Some(true)`) or `y ≤ 0` (`Some(false)`); `None`: anywhere.
+    #[serde(default)]
+    pub half: Option<bool>,
+    /// The mirror the env declares (`None`: it declares none).
+    #[serde(skip)]
+    pub mirror: Option<EnvMirror>,
 }
 
 pub const SPEED: f32 = 0.15;
@@ -69,6 +75,8 @@ impl PointEnv {
             final_obs: vec![vec![0.0; n * 3]; agents],
             final_state: vec![0.0; n * (2 * agents + 1)],
             ignored: None,
+            half: None,
+            mirror: None,
         };
         for i in 0..n {
             e.reset_env(i);
@@ -79,7 +87,13 @@ impl PointEnv {
 
     fn reset_env(&mut self, i: usize) {
         for a in 0..self.agents {
-            self.pos[i * self.agents + a] = [uniform(&mut self.rng), uniform(&mut self.rng)];
+            let (x, y) = (uniform(&mut self.rng), uniform(&mut self.rng));
+            let y = match self.half {
+                Some(true) => y.abs(),
+                Some(false) => -y.abs(),
+                None => y,
+            };
+            self.pos[i * self.agents + a] = [x, y];
         }
         self.t[i] = 0;
     }
@@ -203,6 +217,11 @@ impl MultiAgentVecEnv for PointEnv {
     }
     fn actions_ignored(&self) -> Option<&[bool]> {
         self.ignored.as_deref()
+    }
+    fn mirror(&self) -> Result<EnvMirror, String> {
+        self.mirror
+            .clone()
+            .ok_or_else(|| "PointEnv declares no mirror".into())
     }
 }
 
