@@ -59,7 +59,16 @@ fn an_asymmetric_robot_or_stance_has_no_mirror() {
     let e = joint_mirror(&model, &map, &stance).unwrap_err().to_string();
     assert!(e.contains("not left–right symmetric"), "{e}");
 
+    // FL's and RL's hips swapped in the map: the same axes, but slot 0's partner (FR's hip)
+    // is no longer its mirror image.
     let model = robot("go1");
+    let mut swapped = map.clone();
+    swapped.joints.swap(0, 6);
+    let e = joint_mirror(&model, &swapped, &stance)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("origin"), "{e}");
+
     let mut lopsided = stance;
     lopsided[3] = 0.1; // FR's hip abducted as FL's, not mirrored
     let e = joint_mirror(&model, &map, &lopsided)

@@ -45,8 +45,12 @@
 //! and old log-probability. The raw inputs are mirrored before the rollout's frozen
 //! normalisers. The policy and value losses average over both halves; the KL that drives the
 //! adaptive learning rate is the originals' alone (the mirrored samples' ratio also measures
-//! how far the policy is from symmetric, which is not a step size). Twice the samples per
-//! gradient step: about 1.5–2× the update's time, none of the rollout's.
+//! how far the policy is from symmetric, which is not a step size). Reusing the original's
+//! old log-probability and value for its image (rsl_rl's choice) treats the image as drawn by
+//! the old policy's mirror image, which is exact for a symmetric policy; the ratio clip bounds
+//! the rest. Twice the samples per gradient step: about twice the update's time, none of the
+//! rollout's (at the Co-jump's first stage about 1.2× per iteration, the update then being
+//! about half of it).
 //!
 //! # Normalisers
 //! Observations and the centralized state are normalised with the statistics frozen at the

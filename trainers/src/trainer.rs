@@ -1062,7 +1062,8 @@ fn minibatch_grads(
     par: Par,
 ) -> Result<[f64; 4]> {
     let m = idx.len();
-    let aug = cfg.symmetry == Symmetry::Augment;
+    // The mirrored rollout is there exactly when the trainer was built to augment.
+    let aug = !ag.buf.obs_m.is_empty();
     // Rows `0..m` are the samples, `m..2m` (augmenting) their mirror images.
     let rows = if aug { 2 * m } else { m };
     let copies = if aug { 2.0 } else { 1.0 };

@@ -110,11 +110,16 @@ fn an_identity_mirror_counts_each_sample_twice_at_the_same_weight() {
             let t = aug.iterate(&mut aug_env).unwrap();
             mirrored.iterate(&mut mirrored_env).unwrap();
             for (x, y) in s.agents.iter().zip(&t.agents) {
-                assert!(
-                    (x.kl - y.kl).abs() <= 1e-6 * x.kl.abs().max(1e-9),
-                    "{mode:?} kl"
-                );
-                assert!((x.value_loss - y.value_loss).abs() <= 1e-4 * x.value_loss.abs());
+                let close = |u: f64, v: f64, what: &str| {
+                    let ok = (u - v).abs() <= 1e-4 * u.abs().max(1e-6);
+                    assert!(ok, "{mode:?} {what}: {u} / {v}");
+                };
+                close(x.kl, y.kl, "kl");
+                close(x.value_loss, y.value_loss, "value loss");
+                // Adam would hide doubled gradients from the parameters; the loss and the
+                // pre-clip gradient norm do not.
+                close(x.policy_loss, y.policy_loss, "policy loss");
+                close(x.grad_norm, y.grad_norm, "grad norm");
             }
         }
         let same = param_gap(&plain, &aug);

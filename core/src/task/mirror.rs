@@ -114,40 +114,69 @@ impl SignedPermutation {
     }
 }
 
-/// Rotation of joint `j`'s frame in the root body's frame at zero joint positions (the
-/// placements composed up to, not including, the floating base).
-fn rotation_in_base(model: &Model, mut j: usize) -> Mat3 {
-    let mut r = Mat3::identity();
+/// Joint `j`'s frame in the root body's frame at zero joint positions (the placements composed
+/// up to, not including, the floating base): rotation and origin.
+fn frame_in_base(model: &Model, mut j: usize) -> (Mat3, Vec3) {
+    let (mut r, mut p) = (Mat3::identity(), Vec3::zeros());
     while j != 0 && model.joints[j].kind != JointKind::FreeFlyer {
-        r = model.joints[j].placement.rotation * r;
+        let x = &model.joints[j].placement;
+        p = x.rotation * p + x.translation;
+        r = x.rotation * r;
         j = model.joints[j].parent;
     }
-    r
+    (r, p)
 }
+
+/// How far (m) a joint's origin may sit from its partner's mirror image: the project robots'
+/// files place them to the micrometre; a millimetre still counts as the same leg.
+const ORIGIN_TOLERANCE: f64 = 1e-3;
 
 /// The joint part of the mirror for `model` (canonical order, see [`LegMap`]): slot `s` takes
 /// its value from [`MIRROR_SLOT`]`[s]`, negated where the partner's axis (in the base frame,
 /// at zero joint positions) is the negated mirror image `−M a` of the slot's own axis `a`.
 ///
+/// What it checks is the kinematic tree's symmetry at zero joint positions — revolute joints,
+/// axes mirrored up to sign, origins mirrored within a millimetre — and the stance's; not the
+/// inertias (the project's files are a few millimetres off in their trunk centres of mass).
+///
 /// # Errors
-/// [`CoreError::InvalidModel`] when a pair's axes are not mirror images (up to sign), or when
-/// `stance` is not the mirror image of itself under the map (the observation holds `q − q̃`).
+/// [`CoreError::InvalidModel`] when a slot is not a revolute (or continuous) joint, a pair's
+/// axes or origins are not mirror images, or `stance` is not the mirror image of itself under
+/// the map (the observation holds `q − q̃`).
 pub fn joint_mirror(model: &Model, map: &LegMap, stance: &[f64; 12]) -> Result<SignedPermutation> {
     let mut sign = [1.0f32; 12];
     for s in 0..12 {
         let t = MIRROR_SLOT[s];
-        let axis = |slot: usize| -> Vec3 {
-            let j = map.joints[slot];
-            rotation_in_base(model, j) * model.joints[j].axis
-        };
-        let (a, b) = (axis(s), axis(t));
-        let m = Vec3::new(-a.x, a.y, -a.z);
         let asym = |reason: String| {
             Err(CoreError::InvalidModel {
                 element: format!("joint \"{}\"", model.joints[map.joints[s]].name),
                 reason,
             })
         };
+        let joint = &model.joints[map.joints[s]];
+        // A rotation's axis mirrors as an axial vector, a translation's would not.
+        if !matches!(joint.kind, JointKind::Revolute | JointKind::Continuous) {
+            return asym(format!(
+                "a {} joint: the mirror maps revolute legs only",
+                joint.kind.name()
+            ));
+        }
+        let frame = |slot: usize| -> (Vec3, Vec3) {
+            let j = map.joints[slot];
+            let (r, p) = frame_in_base(model, j);
+            (r * model.joints[j].axis, p)
+        };
+        let ((a, pa), (b, pb)) = (frame(s), frame(t));
+        if (Vec3::new(pa.x, -pa.y, pa.z) - pb).norm() > ORIGIN_TOLERANCE {
+            return asym(format!(
+                "its origin {:?} in the base frame is not a mirror image of {}'s {:?}: the \
+                 robot is not left–right symmetric",
+                [pa.x, pa.y, pa.z],
+                slot_name(t),
+                [pb.x, pb.y, pb.z]
+            ));
+        }
+        let m = Vec3::new(-a.x, a.y, -a.z);
         sign[s] = if (m - b).norm() < 1e-6 {
             1.0
         } else if (m + b).norm() < 1e-6 {
