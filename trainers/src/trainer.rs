@@ -316,7 +316,7 @@ impl Trainer {
         }
         let mirror = match config.symmetry {
             Symmetry::None => None,
-            Symmetry::Augment => Some(checked_mirror(env, &dims)?),
+            Symmetry::Augment => Some(checked_mirror(env, &dims, config.mode == Mode::Mappo)?),
         };
         let aug = mirror.is_some();
         let mb_cap = total.div_ceil(config.minibatches);
@@ -1002,8 +1002,13 @@ impl Trainer {
     }
 }
 
-/// The env's mirror, checked against its sizes.
-fn checked_mirror<E: MultiAgentVecEnv>(env: &E, dims: &EnvDims) -> Result<EnvMirror> {
+/// The env's mirror, checked against its sizes; the state map only where a critic reads the
+/// state (MAPPO), since PPO and IPPO never mirror it.
+fn checked_mirror<E: MultiAgentVecEnv>(
+    env: &E,
+    dims: &EnvDims,
+    reads_state: bool,
+) -> Result<EnvMirror> {
     let bad = |reason: String| {
         Err(TrainError::Config {
             field: "symmetry",
@@ -1034,7 +1039,7 @@ fn checked_mirror<E: MultiAgentVecEnv>(env: &E, dims: &EnvDims) -> Result<EnvMir
             ));
         }
     }
-    if m.state.len() != dims.state_dim {
+    if reads_state && m.state.len() != dims.state_dim {
         return bad(format!(
             "the env's state mirror maps {} entries for a state of {}",
             m.state.len(),
@@ -1249,6 +1254,7 @@ fn clipped_step(ag: &mut Agent, cfg: &PpoConfig) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cojump_core::task::mirror::SignedPermutation;
 
     /// Sizes only: the loss test never steps it.
     fn dims() -> crate::checkpoint::ShapeOnly {
@@ -1260,6 +1266,66 @@ mod tests {
         })
     }
 
+    /// [`dims`] with a mirror (signed involutions of every width), so a trainer augments.
+    struct Mirrored(crate::checkpoint::ShapeOnly);
+
+    impl MultiAgentVecEnv for Mirrored {
+        type Error = crate::checkpoint::NotAnEnv;
+        fn num_envs(&self) -> usize {
+            self.0.num_envs()
+        }
+        fn num_agents(&self) -> usize {
+            self.0.num_agents()
+        }
+        fn obs_dim(&self, agent: usize) -> usize {
+            self.0.obs_dim(agent)
+        }
+        fn state_dim(&self) -> usize {
+            self.0.state_dim()
+        }
+        fn action_dim(&self, agent: usize) -> usize {
+            self.0.action_dim(agent)
+        }
+        fn reset(&mut self) -> std::result::Result<(), Self::Error> {
+            self.0.reset()
+        }
+        fn step(&mut self, a: &[&[f32]]) -> std::result::Result<(), Self::Error> {
+            self.0.step(a)
+        }
+        fn obs(&self, agent: usize) -> &[f32] {
+            self.0.obs(agent)
+        }
+        fn state(&self) -> &[f32] {
+            self.0.state()
+        }
+        fn rewards(&self, agent: usize) -> &[f64] {
+            self.0.rewards(agent)
+        }
+        fn terminated(&self) -> &[bool] {
+            self.0.terminated()
+        }
+        fn truncated(&self) -> &[bool] {
+            self.0.truncated()
+        }
+        fn final_obs(&self, agent: usize, env: usize) -> Option<&[f32]> {
+            self.0.final_obs(agent, env)
+        }
+        fn final_state(&self, env: usize) -> Option<&[f32]> {
+            self.0.final_state(env)
+        }
+        fn mirror(&self) -> std::result::Result<EnvMirror, String> {
+            let p = |src: &[usize], sign: &[f32]| {
+                SignedPermutation::new(src.to_vec(), sign.to_vec()).unwrap()
+            };
+            let obs = p(&[1, 0, 2, 3], &[1.0, 1.0, -1.0, 1.0]);
+            Ok(EnvMirror {
+                observations: vec![obs.clone(), obs],
+                actions: vec![p(&[1, 0], &[-1.0, -1.0]), p(&[0, 2, 1], &[-1.0, 1.0, 1.0])],
+                state: p(&[3, 4, 5, 0, 1, 2], &[1.0; 6]),
+            })
+        }
+    }
+
     fn u(rng: &mut Pcg64Mcg) -> f32 {
         crate::mlp::uniform01(rng) * 2.0 - 1.0
     }
@@ -1267,11 +1333,27 @@ mod tests {
     /// The hand-derived PPO gradients (surrogate through the Gaussian log-density, value loss
     /// in each clip form, entropy through the log-std) against central differences of the
     /// loss along the gradient of each parameter group. Ratios and value predictions are
-    /// kept strictly inside their clip bands so no kink lies within ±h.
+    /// kept strictly inside their clip bands so no kink lies within ±h. Augmented, the
+    /// minibatch's image rows get observations (and states) of their own and actions as far
+    /// from their own means as the originals', so they share the originals' ratio band. Their
+    /// value predictions are not held in the clip band (their inputs are free), so the step is
+    /// 2e-4: at 1e-3 one image crossed a clip edge and the critic's difference was 6 % off.
     #[test]
     fn ppo_loss_gradients_match_finite_differences() {
-        for mode in [Mode::Mappo, Mode::Ippo] {
-            for clip in [ValueClip::Skrl, ValueClip::Max, ValueClip::None] {
+        for (mode, clip, symmetry) in [Mode::Mappo, Mode::Ippo]
+            .into_iter()
+            .flat_map(|m| {
+                [ValueClip::Skrl, ValueClip::Max, ValueClip::None]
+                    .into_iter()
+                    .map(move |c| (m, c))
+            })
+            .flat_map(|(m, c)| {
+                [Symmetry::None, Symmetry::Augment]
+                    .into_iter()
+                    .map(move |s| (m, c, s))
+            })
+        {
+            {
                 let cfg = PpoConfig {
                     mode,
                     actor_hidden: vec![8, 8],
@@ -1281,14 +1363,27 @@ mod tests {
                     value_clip_mode: clip,
                     entropy_coef: 0.01,
                     initial_log_std: -0.3,
+                    symmetry,
                     ..PpoConfig::default()
                 };
-                let mut t = Trainer::new(cfg.clone(), &dims()).unwrap();
+                let mut t = match symmetry {
+                    Symmetry::None => Trainer::new(cfg.clone(), &dims()).unwrap(),
+                    Symmetry::Augment => Trainer::new(cfg.clone(), &Mirrored(dims())).unwrap(),
+                };
+                let aug = symmetry == Symmetry::Augment;
                 let mut rng = Pcg64Mcg::new(17);
                 let total = 4 * 16;
-                for v in t.state.iter_mut() {
+                for v in t.state.iter_mut().chain(t.state_m.iter_mut()) {
                     *v = u(&mut rng);
                 }
+                assert_eq!(
+                    t.state_m.len(),
+                    if aug && mode == Mode::Mappo {
+                        t.state.len()
+                    } else {
+                        0
+                    }
+                );
                 let idx: Vec<u32> = (0..32).map(|k| (k * 2) as u32).collect();
                 let sd = t.dims.state_dim;
                 let state = if mode == Mode::Mappo {
@@ -1298,9 +1393,10 @@ mod tests {
                 };
                 for ag in t.agents.iter_mut() {
                     let (od, ad) = (ag.actor.input_dim(), ag.actor.output_dim());
-                    for v in ag.buf.obs.iter_mut() {
+                    for v in ag.buf.obs.iter_mut().chain(ag.buf.obs_m.iter_mut()) {
                         *v = u(&mut rng);
                     }
+                    assert_eq!(ag.buf.obs_m.len(), if aug { ag.buf.obs.len() } else { 0 });
                     for v in ag.log_std.iter_mut() {
                         *v += 0.2 * u(&mut rng);
                     }
@@ -1311,6 +1407,14 @@ mod tests {
                         .forward(&mut ws, &ag.buf.obs, Par::Seq)
                         .unwrap()
                         .to_vec();
+                    let mean_m = if aug {
+                        ag.actor
+                            .forward(&mut ws, &ag.buf.obs_m, Par::Seq)
+                            .unwrap()
+                            .to_vec()
+                    } else {
+                        Vec::new()
+                    };
                     let cin: Vec<f32> = match state {
                         Some((s, _, _)) => s.to_vec(),
                         None => ag.buf.obs.clone(),
@@ -1323,7 +1427,12 @@ mod tests {
                         .to_vec();
                     for k in 0..total {
                         for d in 0..ad {
-                            ag.buf.act[k * ad + d] = mean[k * ad + d] + 0.7 * u(&mut rng);
+                            let r = 0.7 * u(&mut rng);
+                            ag.buf.act[k * ad + d] = mean[k * ad + d] + r;
+                            // The same residual: the image's log-density is the original's.
+                            if aug {
+                                ag.buf.act_m[k * ad + d] = mean_m[k * ad + d] + r;
+                            }
                         }
                         let lp = gaussian_log_prob(
                             &ag.buf.act[k * ad..(k + 1) * ad],
@@ -1352,7 +1461,7 @@ mod tests {
                     for (gi, g) in groups.iter().enumerate() {
                         let norm = g.iter().map(|&x| f64::from(x).powi(2)).sum::<f64>().sqrt();
                         assert!(norm > 1e-6, "group {gi} has no gradient");
-                        let h = 1e-3;
+                        let h = 2e-4;
                         let shift = |ag: &mut Agent, s: f64| {
                             let p: &mut [f32] = match gi {
                                 0 => ag.actor.params_mut(),
@@ -1371,7 +1480,7 @@ mod tests {
                         let fd = (lp - lm) / (2.0 * h);
                         assert!(
                             (fd - norm).abs() <= 2e-2 * norm,
-                            "{mode:?} {clip:?} group {gi}: directional derivative {fd} vs |g| {norm}"
+                            "{mode:?} {clip:?} {symmetry:?} group {gi}: directional derivative {fd} vs |g| {norm}"
                         );
                     }
                 }

@@ -71,6 +71,17 @@ fn augmenting_needs_a_mirror_that_fits_the_env() {
     assert!(e.to_string().contains("3 entries"), "{e}");
     // Without augmentation the mirror is not read.
     Trainer::new(config(Mode::Ppo, Symmetry::None), &env).unwrap();
+    // The state map is checked only where a critic reads the state.
+    let mut env = PointEnv::new(16, 2, HORIZON, 3);
+    let mut m = y_mirror(2);
+    m.state = SignedPermutation::identity(1);
+    env.mirror = Some(m);
+    let e = Trainer::new(config(Mode::Mappo, Symmetry::Augment), &env).unwrap_err();
+    assert!(
+        e.to_string().contains("maps 1 entries for a state of 5"),
+        "{e}"
+    );
+    Trainer::new(config(Mode::Ippo, Symmetry::Augment), &env).unwrap();
 }
 
 /// The largest difference between two trainers' actor and critic parameters, relative to the
