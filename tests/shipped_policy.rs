@@ -3,7 +3,8 @@
 //! exported folder, it was exported at the end of the curriculum, and it still does the
 //! Co-jump on the full task — a regression in the physics, the task or the policy format that
 //! breaks a trained policy shows here. Deterministic actions: the result is the same on every
-//! machine and at any thread count; 3 × 64 episodes measured 84.4 % at 0.8 m.
+//! machine and at any thread count; 3 × 64 episodes measured 84.9 % at 0.8 m
+//! (the policy shipped before 25 December 2026: 84.4 %).
 
 #[allow(dead_code)] // only the binary runner, not the scratch dirs
 mod common;
