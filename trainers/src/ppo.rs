@@ -48,12 +48,9 @@
 //! how far the policy is from symmetric, which is not a step size). Reusing the original's
 //! old log-probability and value for its image (rsl_rl's choice) treats the image as drawn by
 //! the old policy's mirror image, which is exact for a symmetric policy; the ratio clip bounds
-//! the rest. [`Symmetry::AugmentExact`] instead gives each image the old policy's own
-//! log-probability of it, `log π_old(M a | M o)`, from one pass of the actor over the mirrored
-//! rollout per update: every image's ratio then starts at 1, as the originals' do, however
-//! asymmetric the policy. Twice the samples per gradient step: about twice the update's time,
-//! none of the rollout's (at the Co-jump's first stage about 1.2× per iteration, the update
-//! then being about half of it).
+//! the rest. Twice the samples per gradient step: about twice the update's time, none of the
+//! rollout's (at the Co-jump's first stage about 1.2× per iteration, the update then being
+//! about half of it).
 //!
 //! # Normalisers
 //! Observations and the centralized state are normalised with the statistics frozen at the
@@ -98,11 +95,8 @@ pub enum Symmetry {
     None,
     /// Every minibatch twice: as collected and mirrored by the env's
     /// [`MultiAgentVecEnv::mirror`](crate::MultiAgentVecEnv::mirror) (rsl_rl's symmetry
-    /// augmentation; each image reuses its original's old log-probability).
+    /// augmentation).
     Augment,
-    /// As [`Symmetry::Augment`], each image with the old policy's log-probability of the
-    /// mirrored action given the mirrored observation (one actor pass per update).
-    AugmentExact,
 }
 
 /// Every hyper-parameter of a trainer. `Default` is the paper's table.

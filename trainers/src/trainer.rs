@@ -119,9 +119,6 @@ struct Buffers {
     /// unless the update augments.
     obs_m: Vec<f32>,
     act_m: Vec<f32>,
-    /// The old policy's log-probabilities of the mirrored actions; empty unless
-    /// [`Symmetry::AugmentExact`].
-    logp_m: Vec<f64>,
 }
 
 /// One agent's numbers for one iteration.
@@ -319,11 +316,8 @@ impl Trainer {
         }
         let mirror = match config.symmetry {
             Symmetry::None => None,
-            Symmetry::Augment | Symmetry::AugmentExact => {
-                Some(checked_mirror(env, &dims, config.mode == Mode::Mappo)?)
-            }
+            Symmetry::Augment => Some(checked_mirror(env, &dims, config.mode == Mode::Mappo)?),
         };
-        let exact = config.symmetry == Symmetry::AugmentExact;
         let aug = mirror.is_some();
         let mb_cap = total.div_ceil(config.minibatches);
         // Rows of one minibatch's forward passes: its samples, then their mirror images.
@@ -374,7 +368,6 @@ impl Trainer {
                 tmp_idx: vec![0; n],
                 obs_m: vec![0.0; if aug { total * od } else { 0 }],
                 act_m: vec![0.0; if aug { total * ad } else { 0 }],
-                logp_m: vec![0.0; if exact { total } else { 0 }],
             };
             agents.push(Agent {
                 adam_actor: Adam::new(actor.params().len(), config.adam),
@@ -833,9 +826,8 @@ impl Trainer {
     fn update(&mut self) -> Result<Vec<AgentStats>> {
         // Taken out for the call and put back: no allocation.
         if let Some(mirror) = self.mirror.take() {
-            let done = self.mirror_rollout(&mirror);
+            self.mirror_rollout(&mirror);
             self.mirror = Some(mirror);
-            done?;
         }
 
         let progress = self.progress();
@@ -979,10 +971,8 @@ impl Trainer {
 
 impl Trainer {
     /// Mirrors the rollout's raw observations and states (normalised after, with the
-    /// rollout's frozen statistics) and its actions into the augmentation buffers; under
-    /// [`Symmetry::AugmentExact`] also the rollout policy's log-probabilities of the images.
-    fn mirror_rollout(&mut self, mirror: &EnvMirror) -> Result<()> {
-        let (cfg, par) = (&self.config, self.par);
+    /// rollout's frozen statistics) and its actions into the augmentation buffers.
+    fn mirror_rollout(&mut self, mirror: &EnvMirror) {
         for (a, ag) in self.agents.iter_mut().enumerate() {
             let b = &mut ag.buf;
             let (om, am) = (&mirror.observations[a], &mirror.actions[a]);
@@ -994,27 +984,6 @@ impl Trainer {
             }
             am.apply_rows(&b.act, &mut b.act_m[..b.act.len()]);
             debug_assert_eq!(b.act.len() % ad, 0);
-            if !b.logp_m.is_empty() {
-                // The rollout's actor and log-std (the update has not stepped yet), in the
-                // rollout's row blocks.
-                clamp_log_std_into(&ag.log_std, cfg, &mut b.ls_eff);
-                let rows = b.actor_ws.capacity();
-                for ((o, act), lp) in b
-                    .obs_m
-                    .chunks(rows * od)
-                    .zip(b.act_m.chunks(rows * ad))
-                    .zip(b.logp_m.chunks_mut(rows))
-                {
-                    let mean = ag.actor.forward(&mut b.actor_ws, o, par)?;
-                    for ((l, arow), mrow) in lp
-                        .iter_mut()
-                        .zip(act.chunks_exact(ad))
-                        .zip(mean.chunks_exact(ad))
-                    {
-                        *l = gaussian_log_prob(arow, mrow, &b.ls_eff);
-                    }
-                }
-            }
         }
         if !self.state_m.is_empty() {
             let sm = &mirror.state;
@@ -1030,7 +999,6 @@ impl Trainer {
                 self.state_scaler.normalize(row, out);
             }
         }
-        Ok(())
     }
 }
 
@@ -1157,12 +1125,7 @@ fn minibatch_grads(
         };
         let mu = &mean[j * ad..(j + 1) * ad];
         let logp = gaussian_log_prob(a, mu, ls);
-        let old = if original || b.logp_m.is_empty() {
-            b.logp[k]
-        } else {
-            b.logp_m[k]
-        };
-        let r = logp - old;
+        let r = logp - b.logp[k];
         let ratio = r.exp();
         if original {
             kl += (ratio - 1.0) - r;
@@ -1405,9 +1368,7 @@ mod tests {
                 };
                 let mut t = match symmetry {
                     Symmetry::None => Trainer::new(cfg.clone(), &dims()).unwrap(),
-                    Symmetry::Augment | Symmetry::AugmentExact => {
-                        Trainer::new(cfg.clone(), &Mirrored(dims())).unwrap()
-                    }
+                    Symmetry::Augment => Trainer::new(cfg.clone(), &Mirrored(dims())).unwrap(),
                 };
                 let aug = symmetry == Symmetry::Augment;
                 let mut rng = Pcg64Mcg::new(17);

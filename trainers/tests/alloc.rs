@@ -45,7 +45,7 @@ fn allocs_per_iteration(
 #[test]
 fn iteration_allocations_do_not_scale_with_steps_or_minibatches() {
     // Mirror augmentation included: its buffers are sized at construction too.
-    for symmetry in [Symmetry::None, Symmetry::Augment, Symmetry::AugmentExact] {
+    for symmetry in [Symmetry::None, Symmetry::Augment] {
         let base = allocs_per_iteration(8, 2, 2, symmetry);
         let long = allocs_per_iteration(32, 2, 2, symmetry);
         let many = allocs_per_iteration(8, 6, 8, symmetry);

@@ -112,9 +112,6 @@ fn an_identity_mirror_counts_each_sample_twice_at_the_same_weight() {
         aug_env.mirror = Some(identity(agents));
         let mut plain = Trainer::new(config(mode, Symmetry::None), &plain_env).unwrap();
         let mut aug = Trainer::new(config(mode, Symmetry::Augment), &aug_env).unwrap();
-        // Under the identity the recomputed old log-probabilities are the rollout's own.
-        let mut exact_env = aug_env.clone();
-        let mut exact = Trainer::new(config(mode, Symmetry::AugmentExact), &exact_env).unwrap();
         // A real mirror moves the networks elsewhere: the yardstick for "the same".
         let mut mirrored_env = plain_env.clone();
         mirrored_env.mirror = Some(y_mirror(agents));
@@ -122,14 +119,8 @@ fn an_identity_mirror_counts_each_sample_twice_at_the_same_weight() {
         for _ in 0..3 {
             let s = plain.iterate(&mut plain_env).unwrap();
             let t = aug.iterate(&mut aug_env).unwrap();
-            let e = exact.iterate(&mut exact_env).unwrap();
             mirrored.iterate(&mut mirrored_env).unwrap();
-            for (x, y) in s
-                .agents
-                .iter()
-                .zip(&t.agents)
-                .chain(s.agents.iter().zip(&e.agents))
-            {
+            for (x, y) in s.agents.iter().zip(&t.agents) {
                 let close = |u: f64, v: f64, what: &str| {
                     let ok = (u - v).abs() <= 1e-4 * u.abs().max(1e-6);
                     assert!(ok, "{mode:?} {what}: {u} / {v}");
@@ -142,7 +133,6 @@ fn an_identity_mirror_counts_each_sample_twice_at_the_same_weight() {
                 close(x.grad_norm, y.grad_norm, "grad norm");
             }
         }
-        assert!(param_gap(&plain, &exact) < 1e-4, "{mode:?}: AugmentExact");
         let same = param_gap(&plain, &aug);
         let other = param_gap(&plain, &mirrored);
         println!("{mode:?}: identity mirror {same:.2e}, y mirror {other:.2e}");
@@ -226,29 +216,4 @@ fn augmentation_teaches_the_half_the_rollouts_never_start_in() {
         aug.1,
         plain.1
     );
-}
-
-/// With the images' own old log-probabilities every ratio of the first minibatch is 1, so one
-/// epoch of one minibatch starts at the surrogate `−mean(Â) = 0` over both halves (the
-/// advantages are normalised); reusing the originals' log-probabilities it does not, since a
-/// freshly initialised policy is not its own mirror image.
-#[test]
-fn exact_images_start_the_update_at_ratio_one() {
-    let mut losses = Vec::new();
-    for symmetry in [Symmetry::None, Symmetry::Augment, Symmetry::AugmentExact] {
-        let mut env = PointEnv::new(64, 1, HORIZON, 13);
-        env.mirror = Some(y_mirror(1));
-        let cfg = PpoConfig {
-            epochs: 1,
-            minibatches: 1,
-            ..config(Mode::Ppo, symmetry)
-        };
-        let mut trainer = Trainer::new(cfg, &env).unwrap();
-        let st = trainer.iterate(&mut env).unwrap();
-        losses.push(st.agents[0].policy_loss);
-    }
-    println!("first policy loss: none / augment / exact {losses:?}");
-    assert!(losses[0].abs() < 1e-6, "{losses:?}");
-    assert!(losses[2].abs() < 1e-6, "{losses:?}");
-    assert!(losses[1].abs() > 1e-4, "{losses:?}");
 }
