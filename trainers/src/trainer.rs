@@ -1340,148 +1340,139 @@ mod tests {
     /// 2e-4: at 1e-3 one image crossed a clip edge and the critic's difference was 6 % off.
     #[test]
     fn ppo_loss_gradients_match_finite_differences() {
-        for (mode, clip, symmetry) in [Mode::Mappo, Mode::Ippo]
-            .into_iter()
-            .flat_map(|m| {
-                [ValueClip::Skrl, ValueClip::Max, ValueClip::None]
-                    .into_iter()
-                    .map(move |c| (m, c))
-            })
-            .flat_map(|(m, c)| {
-                [Symmetry::None, Symmetry::Augment]
-                    .into_iter()
-                    .map(move |s| (m, c, s))
-            })
-        {
-            {
-                let cfg = PpoConfig {
-                    mode,
-                    actor_hidden: vec![8, 8],
-                    critic_hidden: vec![8],
-                    rollout: 4,
-                    minibatches: 2,
-                    value_clip_mode: clip,
-                    entropy_coef: 0.01,
-                    initial_log_std: -0.3,
-                    symmetry,
-                    ..PpoConfig::default()
-                };
-                let mut t = match symmetry {
-                    Symmetry::None => Trainer::new(cfg.clone(), &dims()).unwrap(),
-                    Symmetry::Augment => Trainer::new(cfg.clone(), &Mirrored(dims())).unwrap(),
-                };
-                let aug = symmetry == Symmetry::Augment;
-                let mut rng = Pcg64Mcg::new(17);
-                let total = 4 * 16;
-                for v in t.state.iter_mut().chain(t.state_m.iter_mut()) {
-                    *v = u(&mut rng);
-                }
-                assert_eq!(
-                    t.state_m.len(),
-                    if aug && mode == Mode::Mappo {
-                        t.state.len()
-                    } else {
-                        0
-                    }
-                );
-                let idx: Vec<u32> = (0..32).map(|k| (k * 2) as u32).collect();
-                let sd = t.dims.state_dim;
-                let state = if mode == Mode::Mappo {
-                    Some((&t.state[..], &t.state_m[..], sd))
-                } else {
-                    None
-                };
-                for ag in t.agents.iter_mut() {
-                    let (od, ad) = (ag.actor.input_dim(), ag.actor.output_dim());
-                    for v in ag.buf.obs.iter_mut().chain(ag.buf.obs_m.iter_mut()) {
+        for mode in [Mode::Mappo, Mode::Ippo] {
+            for clip in [ValueClip::Skrl, ValueClip::Max, ValueClip::None] {
+                for symmetry in [Symmetry::None, Symmetry::Augment] {
+                    let cfg = PpoConfig {
+                        mode,
+                        actor_hidden: vec![8, 8],
+                        critic_hidden: vec![8],
+                        rollout: 4,
+                        minibatches: 2,
+                        value_clip_mode: clip,
+                        entropy_coef: 0.01,
+                        initial_log_std: -0.3,
+                        symmetry,
+                        ..PpoConfig::default()
+                    };
+                    let mut t = match symmetry {
+                        Symmetry::None => Trainer::new(cfg.clone(), &dims()).unwrap(),
+                        Symmetry::Augment => Trainer::new(cfg.clone(), &Mirrored(dims())).unwrap(),
+                    };
+                    let aug = symmetry == Symmetry::Augment;
+                    let mut rng = Pcg64Mcg::new(17);
+                    let total = 4 * 16;
+                    for v in t.state.iter_mut().chain(t.state_m.iter_mut()) {
                         *v = u(&mut rng);
                     }
-                    assert_eq!(ag.buf.obs_m.len(), if aug { ag.buf.obs.len() } else { 0 });
-                    for v in ag.log_std.iter_mut() {
-                        *v += 0.2 * u(&mut rng);
-                    }
-                    let ls: Vec<f32> = ag.log_std.clone();
-                    let mut ws = ag.actor.workspace(total);
-                    let mean = ag
-                        .actor
-                        .forward(&mut ws, &ag.buf.obs, Par::Seq)
-                        .unwrap()
-                        .to_vec();
-                    let mean_m = if aug {
-                        ag.actor
-                            .forward(&mut ws, &ag.buf.obs_m, Par::Seq)
-                            .unwrap()
-                            .to_vec()
-                    } else {
-                        Vec::new()
-                    };
-                    let cin: Vec<f32> = match state {
-                        Some((s, _, _)) => s.to_vec(),
-                        None => ag.buf.obs.clone(),
-                    };
-                    let mut cws = ag.critic.workspace(total);
-                    let v = ag
-                        .critic
-                        .forward(&mut cws, &cin, Par::Seq)
-                        .unwrap()
-                        .to_vec();
-                    for k in 0..total {
-                        for d in 0..ad {
-                            let r = 0.7 * u(&mut rng);
-                            ag.buf.act[k * ad + d] = mean[k * ad + d] + r;
-                            // The same residual: the image's log-density is the original's.
-                            if aug {
-                                ag.buf.act_m[k * ad + d] = mean_m[k * ad + d] + r;
-                            }
+                    assert_eq!(
+                        t.state_m.len(),
+                        if aug && mode == Mode::Mappo {
+                            t.state.len()
+                        } else {
+                            0
                         }
-                        let lp = gaussian_log_prob(
-                            &ag.buf.act[k * ad..(k + 1) * ad],
-                            &mean[k * ad..(k + 1) * ad],
-                            &ls,
-                        );
-                        // ρ = e^{±0.1} stays inside [0.8, 1.2].
-                        ag.buf.logp[k] = lp + 0.1 * f64::from(u(&mut rng));
-                        ag.buf.adv32[k] = u(&mut rng);
-                        ag.buf.val32[k] = v[k] + 0.1 * u(&mut rng);
-                        ag.buf.ret32[k] = v[k] + 2.0 * u(&mut rng);
-                    }
-                    let _ = od;
-                    // Every third sample's action ignored: the masked loss's gradients.
-                    let live: Vec<bool> = (0..total).map(|k| k % 3 != 0).collect();
-                    let loss = |ag: &mut Agent| {
-                        let l = minibatch_grads(ag, &cfg, &idx, &live, state, Par::Seq).unwrap();
-                        l[0] + l[1] - f64::from(cfg.entropy_coef) * l[2]
+                    );
+                    let idx: Vec<u32> = (0..32).map(|k| (k * 2) as u32).collect();
+                    let sd = t.dims.state_dim;
+                    let state = if mode == Mode::Mappo {
+                        Some((&t.state[..], &t.state_m[..], sd))
+                    } else {
+                        None
                     };
-                    loss(ag);
-                    let groups = [
-                        ag.actor.grads().to_vec(),
-                        ag.buf.log_std_grad.clone(),
-                        ag.critic.grads().to_vec(),
-                    ];
-                    for (gi, g) in groups.iter().enumerate() {
-                        let norm = g.iter().map(|&x| f64::from(x).powi(2)).sum::<f64>().sqrt();
-                        assert!(norm > 1e-6, "group {gi} has no gradient");
-                        let h = 2e-4;
-                        let shift = |ag: &mut Agent, s: f64| {
-                            let p: &mut [f32] = match gi {
-                                0 => ag.actor.params_mut(),
-                                1 => &mut ag.log_std,
-                                _ => ag.critic.params_mut(),
-                            };
-                            for (x, &gk) in p.iter_mut().zip(g) {
-                                *x += (s * f64::from(gk) / norm) as f32;
-                            }
+                    for ag in t.agents.iter_mut() {
+                        let (od, ad) = (ag.actor.input_dim(), ag.actor.output_dim());
+                        for v in ag.buf.obs.iter_mut().chain(ag.buf.obs_m.iter_mut()) {
+                            *v = u(&mut rng);
+                        }
+                        assert_eq!(ag.buf.obs_m.len(), if aug { ag.buf.obs.len() } else { 0 });
+                        for v in ag.log_std.iter_mut() {
+                            *v += 0.2 * u(&mut rng);
+                        }
+                        let ls: Vec<f32> = ag.log_std.clone();
+                        let mut ws = ag.actor.workspace(total);
+                        let mean = ag
+                            .actor
+                            .forward(&mut ws, &ag.buf.obs, Par::Seq)
+                            .unwrap()
+                            .to_vec();
+                        let mean_m = if aug {
+                            ag.actor
+                                .forward(&mut ws, &ag.buf.obs_m, Par::Seq)
+                                .unwrap()
+                                .to_vec()
+                        } else {
+                            Vec::new()
                         };
-                        shift(ag, h);
-                        let lp = loss(ag);
-                        shift(ag, -2.0 * h);
-                        let lm = loss(ag);
-                        shift(ag, h);
-                        let fd = (lp - lm) / (2.0 * h);
-                        assert!(
+                        let cin: Vec<f32> = match state {
+                            Some((s, _, _)) => s.to_vec(),
+                            None => ag.buf.obs.clone(),
+                        };
+                        let mut cws = ag.critic.workspace(total);
+                        let v = ag
+                            .critic
+                            .forward(&mut cws, &cin, Par::Seq)
+                            .unwrap()
+                            .to_vec();
+                        for k in 0..total {
+                            for d in 0..ad {
+                                let r = 0.7 * u(&mut rng);
+                                ag.buf.act[k * ad + d] = mean[k * ad + d] + r;
+                                // The same residual: the image's log-density is the original's.
+                                if aug {
+                                    ag.buf.act_m[k * ad + d] = mean_m[k * ad + d] + r;
+                                }
+                            }
+                            let lp = gaussian_log_prob(
+                                &ag.buf.act[k * ad..(k + 1) * ad],
+                                &mean[k * ad..(k + 1) * ad],
+                                &ls,
+                            );
+                            // ρ = e^{±0.1} stays inside [0.8, 1.2].
+                            ag.buf.logp[k] = lp + 0.1 * f64::from(u(&mut rng));
+                            ag.buf.adv32[k] = u(&mut rng);
+                            ag.buf.val32[k] = v[k] + 0.1 * u(&mut rng);
+                            ag.buf.ret32[k] = v[k] + 2.0 * u(&mut rng);
+                        }
+                        let _ = od;
+                        // Every third sample's action ignored: the masked loss's gradients.
+                        let live: Vec<bool> = (0..total).map(|k| k % 3 != 0).collect();
+                        let loss = |ag: &mut Agent| {
+                            let l =
+                                minibatch_grads(ag, &cfg, &idx, &live, state, Par::Seq).unwrap();
+                            l[0] + l[1] - f64::from(cfg.entropy_coef) * l[2]
+                        };
+                        loss(ag);
+                        let groups = [
+                            ag.actor.grads().to_vec(),
+                            ag.buf.log_std_grad.clone(),
+                            ag.critic.grads().to_vec(),
+                        ];
+                        for (gi, g) in groups.iter().enumerate() {
+                            let norm = g.iter().map(|&x| f64::from(x).powi(2)).sum::<f64>().sqrt();
+                            assert!(norm > 1e-6, "group {gi} has no gradient");
+                            let h = 2e-4;
+                            let shift = |ag: &mut Agent, s: f64| {
+                                let p: &mut [f32] = match gi {
+                                    0 => ag.actor.params_mut(),
+                                    1 => &mut ag.log_std,
+                                    _ => ag.critic.params_mut(),
+                                };
+                                for (x, &gk) in p.iter_mut().zip(g) {
+                                    *x += (s * f64::from(gk) / norm) as f32;
+                                }
+                            };
+                            shift(ag, h);
+                            let lp = loss(ag);
+                            shift(ag, -2.0 * h);
+                            let lm = loss(ag);
+                            shift(ag, h);
+                            let fd = (lp - lm) / (2.0 * h);
+                            assert!(
                             (fd - norm).abs() <= 2e-2 * norm,
                             "{mode:?} {clip:?} {symmetry:?} group {gi}: directional derivative {fd} vs |g| {norm}"
                         );
+                        }
                     }
                 }
             }
