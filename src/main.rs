@@ -201,9 +201,11 @@ enum Command {
     /// Export a run's actors and normalisers for deployment (launcher.cjpol, jumper.cjpol,
     /// policy.json; with --onnx also launcher.onnx, jumper.onnx).
     Export {
-        /// Run directory (from `cojump train`).
-        #[arg(long)]
-        checkpoint: PathBuf,
+        /// Run directory (from `cojump train`), or a snapshot of one (`RUN/snapshots/iter-N`).
+        /// Several (snapshots of one run, one config): their actors are averaged parameter by
+        /// parameter, normalisers included; the last one gives the task's stage.
+        #[arg(long, num_args = 1.., required = true)]
+        checkpoint: Vec<PathBuf>,
         /// Output folder.
         #[arg(long)]
         out: PathBuf,

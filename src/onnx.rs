@@ -254,8 +254,12 @@ pub fn export_dir(dir: &Path) -> Result<Vec<String>, CliError> {
 /// # Errors
 /// Those of both.
 #[cfg(feature = "native")]
-pub fn export(checkpoint: &Path, out: &Path, onnx: bool) -> Result<serde_json::Value, CliError> {
-    let mut doc = crate::cli::train::export(checkpoint, out)?;
+pub fn export(
+    checkpoints: &[std::path::PathBuf],
+    out: &Path,
+    onnx: bool,
+) -> Result<serde_json::Value, CliError> {
+    let mut doc = crate::cli::train::export(checkpoints, out)?;
     if onnx {
         let files = export_dir(out)?;
         if let Some(list) = doc["files"].as_array_mut() {

@@ -647,3 +647,90 @@ fn a_closed_stderr_does_not_end_a_training_run() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn export_averages_snapshots_of_one_run() {
+    let d = dir("average");
+    let cfg = common::tiny_config(&d);
+    let run = d.join("run");
+    let (code, _, err) = common::train(
+        &cfg,
+        &run,
+        &["--iterations", "2", "--seed", "5", "--keep-every", "1"],
+    );
+    assert_eq!(code, 0, "{err}");
+    let snap = |it: u64| run.join("snapshots").join(format!("iter-{it:06}"));
+    let export = |from: &[&Path], out: &Path| {
+        let mut args = vec!["export"];
+        for f in from {
+            args.extend(["--checkpoint", common::s(f)]);
+        }
+        args.extend(["--out", common::s(out)]);
+        cojump(&args)
+    };
+    let actors = |dir: &Path| -> Vec<MlpPolicy> {
+        ["launcher", "jumper"]
+            .iter()
+            .map(|r| {
+                let b = std::fs::read(dir.join(format!("{r}.cjpol"))).unwrap();
+                MlpPolicy::from_bytes(&b).unwrap()
+            })
+            .collect()
+    };
+    let (one, two, both) = (d.join("one"), d.join("two"), d.join("both"));
+    for (from, out) in [(snap(1), &one), (snap(2), &two)] {
+        let (code, _, err) = export(&[&from], out);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (code, _, err) = export(&[&snap(1), &snap(2)], &both);
+    assert_eq!(code, 0, "{err}");
+    // Each actor is the parameter-wise mean of the snapshots' own exports, unlike either.
+    let (a, b, m) = (actors(&one), actors(&two), actors(&both));
+    for r in 0..2 {
+        let want = MlpPolicy::average(&[a[r].clone(), b[r].clone()]).unwrap();
+        assert_eq!(m[r], want, "robot {r}");
+        assert!(m[r] != a[r] && m[r] != b[r], "robot {r}");
+    }
+    // The stage is the last one's; policy.json says what was averaged; it evaluates alone.
+    let read = |p: PathBuf| std::fs::read_to_string(p).unwrap();
+    assert_eq!(
+        read(both.join("task_params.json")),
+        read(two.join("task_params.json"))
+    );
+    let meta: Value = serde_json::from_str(&read(both.join("policy.json"))).unwrap();
+    let from: Vec<&str> = meta["averaged_from"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(from, [common::s(&snap(1)), common::s(&snap(2))]);
+    let single: Value = serde_json::from_str(&read(two.join("policy.json"))).unwrap();
+    assert!(single.get("averaged_from").is_none());
+    let v = common::eval_small(&["--policy", common::s(&both)]);
+    assert_eq!(v["over_seeds"]["episodes"], 4);
+
+    // A snapshot of another config is refused in one line naming both, and nothing is written.
+    let other = d.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::copy(
+        snap(1).join("checkpoint.safetensors"),
+        other.join("checkpoint.safetensors"),
+    )
+    .unwrap();
+    let text = read(snap(1).join("config.toml"));
+    let mut doc: toml::Table = toml::from_str(&text).unwrap();
+    doc["train"]["ppo"]["entropy_coef"] = toml::Value::Float(0.02);
+    std::fs::write(other.join("config.toml"), toml::to_string(&doc).unwrap()).unwrap();
+    let refused = d.join("refused");
+    let (code, out, err) = export(&[&other, &snap(2)], &refused);
+    assert_ne!(code, 0, "{out}");
+    assert!(
+        err.contains("configs differ")
+            && err.contains(common::s(&other))
+            && err.contains(common::s(&snap(2))),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(!refused.exists());
+}

@@ -85,6 +85,14 @@ pub enum PolicyError {
         /// Length given.
         got: usize,
     },
+    /// A policy of a set that must share one architecture differs from the first.
+    #[error("policy {index} differs from the first in its {what}")]
+    Mismatch {
+        /// What differs (`layer sizes`, `clip`).
+        what: &'static str,
+        /// Its position in the set.
+        index: usize,
+    },
     /// A value is NaN or infinite.
     #[error("{what}[{index}] is not finite")]
     NonFinite {
@@ -240,6 +248,59 @@ impl MlpPolicy {
     /// Layer `l`'s weights (`out × in`, row by output) and biases; `l < sizes().len() − 1`.
     pub fn layer(&self, l: usize) -> (&[f32], &[f32]) {
         (&self.weights[l], &self.biases[l])
+    }
+
+    /// The parameter-wise mean of `policies`, which share one architecture and clip: every
+    /// weight and bias, and the normaliser's mean and denom, averaged in f64 and rounded once
+    /// (so the mean of copies of one policy is that policy, bit for bit).
+    ///
+    /// Meant for snapshots of one run taken on one task, a few hundred iterations apart
+    /// (checkpoint averaging: the deterministic score of a single snapshot moves by up to
+    /// ~15 points between neighbours, and their mean sits nearer the middle of the basin
+    /// they wander in). Policies from different runs have no reason to share a basin, and
+    /// their mean is no policy at all. The normalisers of snapshots of one run move slowly,
+    /// so averaging their mean and denom term by term stands in for averaging the affine map
+    /// they define.
+    ///
+    /// # Errors
+    /// [`PolicyError::Invalid`] for an empty set, [`PolicyError::Mismatch`] for a policy
+    /// whose layer sizes or clip differ from the first's.
+    pub fn average(policies: &[MlpPolicy]) -> Result<Self, PolicyError> {
+        let Some(first) = policies.first() else {
+            return Err(PolicyError::Invalid {
+                what: "policy count",
+                value: 0.0,
+            });
+        };
+        for (index, p) in policies.iter().enumerate().skip(1) {
+            if p.sizes != first.sizes {
+                return Err(PolicyError::Mismatch {
+                    what: "layer sizes",
+                    index,
+                });
+            }
+            if p.clip.to_bits() != first.clip.to_bits() {
+                return Err(PolicyError::Mismatch {
+                    what: "clip",
+                    index,
+                });
+            }
+        }
+        let k = policies.len() as f64;
+        let mean_of = |get: &dyn Fn(&MlpPolicy) -> &[f32]| -> Vec<f32> {
+            (0..get(first).len())
+                .map(|i| (policies.iter().map(|p| f64::from(get(p)[i])).sum::<f64>() / k) as f32)
+                .collect()
+        };
+        let layers = first.weights.len();
+        MlpPolicy::new(
+            first.sizes.clone(),
+            (0..layers).map(|l| mean_of(&|p| &p.weights[l])).collect(),
+            (0..layers).map(|l| mean_of(&|p| &p.biases[l])).collect(),
+            mean_of(&|p| &p.mean),
+            mean_of(&|p| &p.denom),
+            first.clip,
+        )
     }
 
     /// Serialises to the `.cjpol` format.
@@ -463,6 +524,106 @@ mod tests {
         assert!(elu(f32::NAN).is_nan());
         assert_eq!(exp_nonpositive(0.0), 1.0);
         assert!((elu(-1.0) - (libm::expf(-1.0) - 1.0)).abs() < 1e-7);
+    }
+
+    use proptest::prelude::*;
+
+    /// A policy of `sizes` whose parameters are drawn from `seed` (a small LCG), normaliser
+    /// `mean` / `denom` given.
+    fn policy_from(sizes: &[usize], seed: u64, mean: Vec<f32>, denom: Vec<f32>) -> MlpPolicy {
+        let mut x = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        let mut next = move || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((x >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+        };
+        let n = sizes.len() - 1;
+        let weights = (0..n)
+            .map(|l| (0..sizes[l] * sizes[l + 1]).map(|_| next()).collect())
+            .collect();
+        let biases = (0..n)
+            .map(|l| (0..sizes[l + 1]).map(|_| next()).collect())
+            .collect();
+        MlpPolicy::new(sizes.to_vec(), weights, biases, mean, denom, 5.0).unwrap()
+    }
+
+    proptest! {
+        /// The mean of copies of one policy is that policy, bit for bit.
+        #[test]
+        fn average_of_copies_is_the_policy(seed in any::<u64>(), k in 1usize..6) {
+            let p = policy_from(&[3, 5, 2], seed, vec![0.5, -1.0, 2.0], vec![1.0, 0.25, 3.0]);
+            let copies = vec![p.clone(); k];
+            prop_assert_eq!(MlpPolicy::average(&copies).unwrap(), p);
+        }
+
+        /// With one Linear layer and one normaliser, the averaged policy's action is the mean
+        /// of the policies' actions (the map is affine in the parameters).
+        #[test]
+        fn average_of_linear_policies_averages_actions(
+            seeds in proptest::collection::vec(any::<u64>(), 1..5),
+            obs in proptest::array::uniform3(-10.0f32..10.0),
+        ) {
+            let (mean, denom) = (vec![0.5, -1.0, 2.0], vec![1.0, 0.25, 3.0]);
+            let mut pols: Vec<MlpPolicy> = seeds
+                .iter()
+                .map(|&s| policy_from(&[3, 2], s, mean.clone(), denom.clone()))
+                .collect();
+            let mut avg = MlpPolicy::average(&pols).unwrap();
+            let mut want = [0.0f64; 2];
+            for p in &mut pols {
+                let mut a = [0.0f32; 2];
+                p.act(&obs, &mut a).unwrap();
+                for (w, x) in want.iter_mut().zip(a) {
+                    *w += f64::from(x) / seeds.len() as f64;
+                }
+            }
+            let mut got = [0.0f32; 2];
+            avg.act(&obs, &mut got).unwrap();
+            for (g, w) in got.iter().zip(want) {
+                prop_assert!((f64::from(*g) - w).abs() <= 1e-5 * (1.0 + w.abs()), "{got:?} vs {want:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn average_refuses_an_empty_set_and_other_architectures() {
+        let n = || (vec![0.0; 3], vec![1.0; 3]);
+        let a = policy_from(&[3, 4, 2], 1, n().0, n().1);
+        let b = policy_from(&[3, 5, 2], 2, n().0, n().1);
+        assert_eq!(
+            MlpPolicy::average(&[]),
+            Err(PolicyError::Invalid {
+                what: "policy count",
+                value: 0.0
+            })
+        );
+        assert_eq!(
+            MlpPolicy::average(&[a.clone(), a.clone(), b]),
+            Err(PolicyError::Mismatch {
+                what: "layer sizes",
+                index: 2
+            })
+        );
+        let c = MlpPolicy::from_bytes(&a.to_bytes()).unwrap();
+        let (w, bias) = (0..2).map(|l| c.layer(l)).fold(
+            (Vec::new(), Vec::new()),
+            |(mut w, mut b), (lw, lb)| {
+                w.push(lw.to_vec());
+                b.push(lb.to_vec());
+                (w, b)
+            },
+        );
+        let c = MlpPolicy::new(vec![3, 4, 2], w, bias, n().0, n().1, 4.0).unwrap();
+        let e = MlpPolicy::average(&[a, c]).unwrap_err();
+        assert_eq!(
+            e,
+            PolicyError::Mismatch {
+                what: "clip",
+                index: 1
+            }
+        );
+        assert_eq!(e.to_string(), "policy 1 differs from the first in its clip");
     }
 
     #[test]

@@ -556,7 +556,7 @@ fn task(config: &str, toml: bool) -> PyResult<String> {
 #[pyfunction]
 #[pyo3(signature = (checkpoint, out, onnx=false))]
 fn export(checkpoint: &str, out: &str, onnx: bool) -> PyResult<String> {
-    cojump::onnx::export(Path::new(checkpoint), Path::new(out), onnx)
+    cojump::onnx::export(&[Path::new(checkpoint).to_path_buf()], Path::new(out), onnx)
         .map(|doc| doc.to_string())
         .map_err(config_err)
 }

@@ -1335,9 +1335,42 @@ pub fn eval_report(
 }
 
 /// `cojump export`: writes `launcher.cjpol`, `jumper.cjpol` and `policy.json` (what a robot's
-/// controller needs besides the weights) into `out`.
-pub fn export(dir: &Path, out: &Path) -> Result<Value, CliError> {
-    let (cfg, pols, extra) = load_run(dir)?;
+/// controller needs besides the weights) into `out`. Several `dirs` (snapshots of one run)
+/// export the parameter-wise mean of their actors ([`MlpPolicy::average`]); they must hold
+/// one config, and the last one's curricula give `task_params.json`.
+///
+/// # Errors
+/// A run that cannot be read, configs that differ, or a file that cannot be written.
+pub fn export(dirs: &[PathBuf], out: &Path) -> Result<Value, CliError> {
+    let Some(last) = dirs.last() else {
+        return Err(CliError("export: no checkpoint given".into()));
+    };
+    let (cfg, mut pols, extra) = load_run(last)?;
+    if dirs.len() > 1 {
+        let mut sets: [Vec<MlpPolicy>; 2] = [Vec::new(), Vec::new()];
+        for dir in dirs {
+            let (c, p, _) = load_run(dir)?;
+            if c != cfg {
+                return Err(CliError(format!(
+                    "{} and {}: the configs differ; averaging needs snapshots of one run on \
+                     one config",
+                    dir.display(),
+                    last.display()
+                )));
+            }
+            for (set, p) in sets.iter_mut().zip(p) {
+                set.push(p);
+            }
+        }
+        for (i, set) in sets.iter().enumerate() {
+            pols[i] = MlpPolicy::average(set).map_err(|e| {
+                CliError(format!(
+                    "averaging the {} actors: {e}",
+                    ["launcher", "jumper"][i]
+                ))
+            })?;
+        }
+    }
     std::fs::create_dir_all(out).map_err(|e| CliError(format!("{}: {e}", out.display())))?;
     let mut files = Vec::new();
     // The run's config and the curricula's stage: `cojump eval --policy` rebuilds the task
@@ -1362,7 +1395,7 @@ pub fn export(dir: &Path, out: &Path) -> Result<Value, CliError> {
     let (l, j) = cfg
         .models()
         .map_err(|(k, r)| CliError(format!("{k}: {r}")))?;
-    let meta = json!({
+    let mut meta = json!({
         "format": "cjpol v1 (see cojump_core::policy)",
         "policy_dt": cfg.env.policy_dt(),
         "observation": super::task::observation_layout(),
@@ -1394,6 +1427,9 @@ pub fn export(dir: &Path, out: &Path) -> Result<Value, CliError> {
                    through the settling delay (the full task's is settling_delay_min … \
                    settling_delay_max s of task_params.json); then the policy, on kp / kd",
     });
+    if dirs.len() > 1 {
+        meta["averaged_from"] = dirs.iter().map(|d| d.display().to_string()).collect();
+    }
     let mpath = out.join("policy.json");
     write_atomic(
         &mpath,
